@@ -1,0 +1,48 @@
+# One static library per module, linked in a one-way order:
+#   core <- mesh <- io <- gen
+#   core <- image                      (OpenEXR, libpng live here only)
+#   mesh <- field <- orientation       (GSL lives in orientation only)
+#   mesh <- accel                      (Embree lives here only)
+#   accel, orientation, field, image, io <- render <- app
+# Each module's sources are every .cpp in src/<module>/.
+function(vrf_add_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  list(FILTER sources EXCLUDE REGEX ".*/main\\.cpp$")
+  if(sources)
+    add_library(vrf_${name} STATIC ${sources})
+    target_include_directories(vrf_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+    target_link_libraries(vrf_${name} PUBLIC vrf_options ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  else()
+    # A module whose sources are not written yet: keep the dependency graph intact.
+    add_library(vrf_${name} INTERFACE)
+    target_include_directories(vrf_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(vrf_${name} INTERFACE vrf_options ${ARG_DEPS})
+  endif()
+  add_library(vrf::${name} ALIAS vrf_${name})
+endfunction()
+
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/core/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/vrf/core/version_config.h @ONLY)
+
+vrf_add_module(core DEPS Eigen3::Eigen PRIVATE_DEPS TBB::tbb)
+target_include_directories(vrf_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+vrf_add_module(mesh DEPS vrf::core)
+vrf_add_module(io DEPS vrf::mesh PRIVATE_DEPS pugixml::pugixml ZLIB::ZLIB)
+vrf_add_module(gen DEPS vrf::io)
+vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG)
+vrf_add_module(field DEPS vrf::mesh)
+vrf_add_module(orientation DEPS vrf::field PRIVATE_DEPS GSL::gsl)
+vrf_add_module(accel DEPS vrf::mesh PRIVATE_DEPS embree)
+vrf_add_module(render DEPS vrf::accel vrf::orientation vrf::field vrf::image vrf::io vrf::gen
+               PRIVATE_DEPS nlohmann_json::nlohmann_json)
+
+# The app module holds the subcommands; the executable is a thin main().
+vrf_add_module(app DEPS vrf::render vrf::gen vrf::io vrf::orientation vrf::field vrf::image
+               CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(vrf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
+
+add_executable(vrf app/main.cpp)
+target_link_libraries(vrf PRIVATE vrf::app)
+set_target_properties(vrf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

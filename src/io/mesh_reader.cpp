@@ -1,0 +1,50 @@
+#include "vrf/io/mesh_reader.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include "vrf/core/atomic_file.h"
+#include "vrf/core/error.h"
+#include "vrf/io/pvtu_reader.h"
+#include "vrf/io/vtk_legacy_reader.h"
+#include "vrf/io/vtu_reader.h"
+
+namespace vrf::io {
+namespace {
+
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string* format) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".pvtu") {
+    if (format) *format = "pvtu";
+    return readPvtu(path);
+  }
+  if (ext != ".vtk" && ext != ".vtu")
+    throwInputError(path.string(), "", "unknown mesh format '" + ext + "' (expected .vtk, .vtu or .pvtu)");
+  const std::string bytes = readWholeFile(path);
+  if (ext == ".vtu") {
+    if (format) *format = "vtu";
+    return parseVtu(bytes, path.string());
+  }
+  bool binary = false;
+  mesh::HexMesh mesh = parseVtkLegacy(bytes, path.string(), &binary);
+  if (format) *format = binary ? "vtk-legacy-binary" : "vtk-legacy-ascii";
+  return mesh;
+}
+
+LoadedMesh readMesh(const std::filesystem::path& path, const ReadOptions& options) {
+  LoadedMesh loaded;
+  loaded.mesh = readMeshUnvalidated(path, &loaded.format);
+  loaded.validation = mesh::validateMesh(loaded.mesh);
+  loaded.warnings = mesh::enforceValidation(loaded.validation, options.validation, path.string());
+  return loaded;
+}
+
+}  // namespace vrf::io
