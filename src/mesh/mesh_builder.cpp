@@ -44,6 +44,7 @@ void MeshBuilder::addCell(std::uint64_t cellIndex, int vtkType, std::span<const 
     ++unsupported_[vtkType];
     return;
   }
+  if (isVoxel) ++mesh_.voxelsConverted;
   Hex hex{};
   for (std::size_t i = 0; i < 8; ++i) {
     const std::size_t slot = isVoxel ? static_cast<std::size_t>(kVoxelToHex[i]) : i;

@@ -2,8 +2,11 @@
 /// \file Vocabulary types shared by all modules: points, vectors, 3x3 matrices (Eigen).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
+#include <Eigen/LU>        // determinant(), inverse() of Mat3d
 #include <array>
 #include <cstdint>
+#include <limits>
 
 namespace vrf {
 

@@ -2,7 +2,10 @@
 /// \file Streaming VTK XML ".vtu" writer: appended raw binary, zlib-compressed blocks,
 /// header_type UInt64. Arrays are produced chunk by chunk by callbacks, so a generator can write a
 /// mesh larger than it could hold in memory; the HexMesh overload wraps a mesh in such callbacks.
-/// The file is written atomically (temporary file, then rename).
+/// The file is written atomically (temporary file, then rename). Because the XML header (with
+/// the offsets) precedes the appended data and compressed sizes are only known afterwards, every
+/// array is first encoded into a spool file beside the output, which is removed on success and
+/// failure alike; peak memory is a few batches of blocks, whatever the mesh size.
 
 #include <cstddef>
 #include <cstdint>
@@ -41,16 +44,18 @@ struct VtuGrid {
   std::vector<VtuArray> cellData;
 };
 
+/// How the appended data is encoded.
 struct VtuWriteOptions {
   bool compress = true;             ///< zlib blocks (vtkZLibDataCompressor); false = raw.
   int compressionLevel = 1;         ///< zlib level 1..9; 1 is fast and still shrinks floats ~10-30 %.
-  std::size_t blockBytes = 1u << 20;  ///< Uncompressed bytes per zlib block.
+  std::size_t blockBytes = 1u << 20;  ///< Uncompressed bytes per block, rounded down to whole tuples.
 };
 
 /// Writes `grid` to `path` atomically. Throws InputError naming the path on I/O failure.
 void writeVtu(const VtuGrid& grid, const std::filesystem::path& path, const VtuWriteOptions& options = {});
 
-/// Describes a HexMesh as a VtuGrid (float32 points and arrays, GlobalNodeIds as Int64 if present).
+/// Describes a HexMesh as a VtuGrid (float32 points; float32 arrays, Float64 for arrays whose
+/// sourceType is Float64; GlobalNodeIds as an Int64 point array if present).
 /// The returned callbacks reference `mesh`, which must outlive the grid.
 VtuGrid describeMesh(const mesh::HexMesh& mesh);
 

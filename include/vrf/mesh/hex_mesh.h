@@ -48,6 +48,8 @@ struct HexMesh {
   FieldSet cellData;   ///< Each array has cells.size() tuples.
   /// Optional 64-bit global node ids (from a "GlobalNodeIds" array), used to merge pieces.
   std::vector<std::int64_t> globalNodeIds;
+  /// How many of the cells were VTK_VOXEL in the file (reordered to hexahedra on load).
+  std::uint64_t voxelsConverted = 0;
 
   std::size_t nodeCount() const { return points.size(); }
   std::size_t cellCount() const { return cells.size(); }

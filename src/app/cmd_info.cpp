@@ -1,0 +1,188 @@
+// `vrf info FILE`: counts, bounds, arrays with ranges, memory footprint and the validation report
+// of a mesh file, as text or (--json) as JSON. Keys are documented in README.md.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "vrf/core/error.h"
+#include "vrf/core/parallel.h"
+#include "vrf/io/mesh_reader.h"
+
+namespace vrf::app {
+namespace {
+
+struct InfoOptions {
+  std::string file;
+  bool json = false;
+  bool strict = false;
+};
+
+/// Per-component [min, max] of the finite values, plus the magnitude range for multi-component
+/// arrays. Chunks are reduced in order, so the result does not depend on the thread count.
+nlohmann::json arrayRanges(const mesh::DataArray& array) {
+  const auto comps = static_cast<std::size_t>(array.components);
+  const std::size_t tuples = array.tuples();
+  constexpr std::size_t kGrain = 1u << 15;
+  const std::size_t chunks = (tuples + kGrain - 1) / kGrain;
+  const std::size_t slots = comps + 1;  // components, then magnitude
+  std::vector<double> lo(chunks * slots, std::numeric_limits<double>::infinity());
+  std::vector<double> hi(chunks * slots, -std::numeric_limits<double>::infinity());
+  parallelForChunks(tuples, kGrain, [&](std::size_t begin, std::size_t end) {
+    const std::size_t chunk = begin / kGrain;
+    double* l = &lo[chunk * slots];
+    double* h = &hi[chunk * slots];
+    for (std::size_t t = begin; t < end; ++t) {
+      double squared = 0.0;
+      bool finite = true;
+      for (std::size_t c = 0; c < comps; ++c) {
+        const double v = array.values[t * comps + c];
+        if (!std::isfinite(v)) {
+          finite = false;
+          continue;
+        }
+        l[c] = std::min(l[c], v);
+        h[c] = std::max(h[c], v);
+        squared += v * v;
+      }
+      if (finite) {
+        l[comps] = std::min(l[comps], std::sqrt(squared));
+        h[comps] = std::max(h[comps], std::sqrt(squared));
+      }
+    }
+  });
+  std::vector<double> minimum(slots, std::numeric_limits<double>::infinity());
+  std::vector<double> maximum(slots, -std::numeric_limits<double>::infinity());
+  for (std::size_t chunk = 0; chunk < chunks; ++chunk)
+    for (std::size_t s = 0; s < slots; ++s) {
+      minimum[s] = std::min(minimum[s], lo[chunk * slots + s]);
+      maximum[s] = std::max(maximum[s], hi[chunk * slots + s]);
+    }
+  nlohmann::json ranges = nlohmann::json::array();
+  for (std::size_t c = 0; c < comps; ++c)
+    ranges.push_back(tuples == 0 || minimum[c] > maximum[c] ? nlohmann::json(nullptr)
+                                                            : nlohmann::json{minimum[c], maximum[c]});
+  nlohmann::json out{{"range", ranges}};
+  if (comps > 1 && tuples > 0 && minimum[comps] <= maximum[comps])
+    out["magnitude_range"] = {minimum[comps], maximum[comps]};
+  return out;
+}
+
+nlohmann::json describeArrays(const mesh::FieldSet& set) {
+  nlohmann::json arrays = nlohmann::json::array();
+  for (const mesh::DataArray& a : set.arrays()) {
+    nlohmann::json entry{{"name", a.name},
+                         {"components", a.components},
+                         {"tuples", a.tuples()},
+                         {"source_type", std::string(xmlName(a.sourceType))}};
+    entry.update(arrayRanges(a));
+    arrays.push_back(std::move(entry));
+  }
+  return arrays;
+}
+
+nlohmann::json describe(const io::LoadedMesh& loaded, const std::string& file) {
+  const mesh::HexMesh& m = loaded.mesh;
+  const Bounds3f box = m.bounds();
+  const auto hexes = static_cast<std::uint64_t>(m.cellCount()) - m.voxelsConverted;
+  nlohmann::json cellTypes = nlohmann::json::object();
+  if (hexes > 0) cellTypes["VTK_HEXAHEDRON"] = hexes;
+  if (m.voxelsConverted > 0) cellTypes["VTK_VOXEL"] = m.voxelsConverted;
+  const mesh::ValidationReport& v = loaded.validation;
+  nlohmann::json validation{{"clean", v.clean()},
+                            {"inverted_cells", v.invertedCells},
+                            {"degenerate_cells", v.degenerateCells},
+                            {"non_finite_points", v.nonFinitePoints},
+                            {"messages", v.lines()}};
+  nlohmann::json nonFinite = nlohmann::json::array();
+  for (const mesh::ArrayProblem& a : v.arrays)
+    nonFinite.push_back({{"name", a.name}, {"association", a.pointArray ? "point" : "cell"},
+                         {"non_finite_values", a.nonFiniteValues}, {"first_tuple", a.firstTuple}});
+  validation["non_finite_arrays"] = nonFinite;
+  const std::size_t bytes = m.memoryBytes();
+  return {{"file", file},
+          {"format", loaded.format},
+          {"nodes", m.nodeCount()},
+          {"cells", m.cellCount()},
+          {"cell_types", cellTypes},
+          {"bounds", box.empty() ? nlohmann::json(nullptr)
+                                 : nlohmann::json{{"min", {box.lower.x(), box.lower.y(), box.lower.z()}},
+                                                  {"max", {box.upper.x(), box.upper.y(), box.upper.z()}}}},
+          {"point_arrays", describeArrays(m.pointData)},
+          {"cell_arrays", describeArrays(m.cellData)},
+          {"global_node_ids", !m.globalNodeIds.empty()},
+          {"memory_bytes", bytes},
+          {"bytes_per_cell", m.cellCount() > 0 ? static_cast<double>(bytes) / static_cast<double>(m.cellCount()) : 0.0},
+          {"validation", validation}};
+}
+
+std::string formatRange(const nlohmann::json& range) {
+  if (range.is_null()) return "(no finite values)";
+  char text[96];
+  std::snprintf(text, sizeof text, "[%.9g, %.9g]", range[0].get<double>(), range[1].get<double>());
+  return text;
+}
+
+void printText(const nlohmann::json& info) {
+  std::cout << info["file"].get<std::string>() << " (" << info["format"].get<std::string>() << ")\n";
+  std::cout << "  nodes: " << info["nodes"] << "\n  cells: " << info["cells"];
+  for (const auto& [type, count] : info["cell_types"].items()) std::cout << "  " << type << ": " << count;
+  std::cout << "\n";
+  if (!info["bounds"].is_null()) {
+    const auto& b = info["bounds"];
+    std::printf("  bounds: x [%.9g, %.9g]  y [%.9g, %.9g]  z [%.9g, %.9g]\n", b["min"][0].get<double>(),
+                b["max"][0].get<double>(), b["min"][1].get<double>(), b["max"][1].get<double>(),
+                b["min"][2].get<double>(), b["max"][2].get<double>());
+    std::fflush(stdout);
+  }
+  for (const char* kind : {"point_arrays", "cell_arrays"}) {
+    std::cout << "  " << (kind[0] == 'p' ? "point" : "cell") << " arrays: " << info[kind].size() << "\n";
+    for (const auto& a : info[kind]) {
+      std::cout << "    " << a["name"].get<std::string>() << " (" << a["components"] << " x "
+                << a["source_type"].get<std::string>() << ")";
+      if (a["components"] == 1)
+        std::cout << " range " << formatRange(a["range"][0]);
+      else if (a.contains("magnitude_range"))
+        std::cout << " |v| range " << formatRange(a["magnitude_range"]);
+      std::cout << "\n";
+    }
+  }
+  std::printf("  memory: %.1f MiB (%.1f bytes/cell)\n",
+              info["memory_bytes"].get<double>() / (1024.0 * 1024.0), info["bytes_per_cell"].get<double>());
+  std::fflush(stdout);
+  const auto& v = info["validation"];
+  if (v["clean"].get<bool>()) {
+    std::cout << "  validation: ok\n";
+  } else {
+    std::cout << "  validation: " << v["messages"].size() << " problem(s)\n";
+    for (const auto& line : v["messages"]) std::cout << "    " << line.get<std::string>() << "\n";
+  }
+}
+
+}  // namespace
+
+void registerInfoCommand(CLI::App& app) {
+  auto options = std::make_shared<InfoOptions>();
+  CLI::App* cmd = app.add_subcommand("info", "Describe a mesh file: counts, bounds, arrays, memory, validation");
+  cmd->add_option("file", options->file, "Mesh file (.vtk, .vtu, .pvtu)")->required();
+  cmd->add_flag("--json", options->json, "Print JSON (keys documented in README.md)");
+  cmd->add_flag("--strict", options->strict, "Exit with status 1 if validation finds problems");
+  cmd->callback([options] {
+    io::LoadedMesh loaded = io::readMesh(options->file, {mesh::ValidationPolicy::Warn});
+    const nlohmann::json info = describe(loaded, options->file);
+    if (options->json)
+      std::cout << info.dump(2) << "\n";
+    else
+      printText(info);
+    std::cout.flush();
+    if (options->strict && !loaded.validation.clean())
+      throwInputError(options->file, "validation", loaded.validation.lines().front());
+  });
+}
+
+}  // namespace vrf::app

@@ -1,0 +1,24 @@
+#pragma once
+// Runs the vrf executable (or any program) as a child process and captures its output, for
+// tests of the command line: exit codes, one-line errors, JSON output.
+#include <string>
+#include <vector>
+
+namespace vrf::test {
+
+struct CommandResult {
+  int exitCode = -1;  ///< Exit status, or 128 + signal number if the child was killed.
+  std::string out;
+  std::string err;
+};
+
+/// Runs `program` with `arguments` (no shell), waits, returns status and captured streams.
+CommandResult runCommand(const std::string& program, const std::vector<std::string>& arguments);
+
+/// Runs the vrf executable built with the tests.
+CommandResult runVrf(const std::vector<std::string>& arguments);
+
+/// A fresh empty directory under the system temp directory, removed by the caller if wanted.
+std::string makeTempDirectory(const std::string& tag);
+
+}  // namespace vrf::test
