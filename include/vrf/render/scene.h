@@ -1,0 +1,114 @@
+#pragma once
+/// \file Scene description: everything a render needs, read from a JSON scene file and/or
+/// `--set key=value` overrides. The schema with every default is documented in docs/scene.md;
+/// unknown keys are an error.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vrf/gen/flow.h"
+#include "vrf/render/camera.h"
+
+namespace vrf::render {
+
+enum class VisualModel { Tensor, Eigen, Scalar };
+enum class Placement { Sample, Node };
+enum class Preset { Physical, Paper2012 };
+enum class TraversalKind { FaceWalk, AllHits };
+enum class LightKind { Headlight, Directional };
+enum class EigenDirection { Half, Light };
+
+/// Where the mesh comes from: a file, or a built-in generator.
+struct InputDesc {
+  std::string file;                  ///< Mesh file (.vtk/.vtu/.pvtu); empty when a generator is used.
+  std::string generator;             ///< Flow name for `vrf generate` (e.g. "wavy-vortex").
+  std::vector<int> resolution;       ///< Generator resolution (1 or 3 values; empty = its default).
+  double jitter = 0.0;
+  std::uint64_t seed = 1;
+  gen::FlowParameters parameters;
+  std::string velocityArray = "velocity";  ///< Point array holding the velocity.
+  std::string gradientArray;               ///< Use this 9-component point array as J instead of computing it.
+  std::vector<std::string> timesteps;      ///< Further files with the same mesh (frame sequence).
+};
+
+struct CameraSettings {
+  CameraDesc desc;
+  bool automatic = true;  ///< No camera.position/focal_point given: frame the mesh bounds.
+};
+
+struct ImageSettings {
+  int width = 512;
+  int height = 512;
+  bool half = false;               ///< Store RGBA as half floats in the EXR.
+  bool depthChannel = false;       ///< Add "depth": t of the first sample past depth_threshold.
+  double depthThreshold = 0.5;
+  bool sampleCountChannel = false; ///< Add "samples": samples taken per pixel.
+  double exposure = 0.0;           ///< PNG preview exposure in stops.
+  bool png = true;                 ///< Write a PNG preview beside the EXR.
+};
+
+struct SamplingSettings {
+  double step = 0.0;  ///< Δs in world units; 0 = half the mean cell edge.
+  TraversalKind traversal = TraversalKind::FaceWalk;
+  double earlyTermination = 0.995;  ///< Stop a ray when accumulated opacity reaches this.
+};
+
+struct LightSettings {
+  LightKind kind = LightKind::Headlight;
+  Vec3d direction{0.0, 0.0, 1.0};  ///< Toward the light (directional only).
+  double intensity = 1.0;
+};
+
+struct OpticsSettings {
+  double sigma0 = 0.0;  ///< Extinction of facing flakes [1/length]; 0 = 10 / (shortest bounds extent / 8).
+  std::array<double, 3> albedo{0.90, 0.92, 0.95};
+  double ambient = 0.1, diffuse = 0.6, specular = 0.3, shininess = 20.0;
+  std::array<double, 3> background{0.0, 0.0, 0.0};
+  EigenDirection eigenDirection = EigenDirection::Half;
+  double alignmentShear = -1.0;  ///< s0 of the tensor confidence; < 0 = 1e-3 · max|n|.
+  double epsilonU = 1e-8, epsilonJ = 1e-6, tau = 0.05;
+};
+
+struct TransferFunctionSettings {
+  std::string array;  ///< Point array for scalar mode; empty = speed (|velocity|).
+  int component = -1; ///< -1 = magnitude for multi-component arrays.
+  std::vector<std::array<double, 4>> colors;     ///< (value, r, g, b), increasing values.
+  std::vector<std::array<double, 2>> opacities;  ///< (value, opacity), increasing values.
+  double unitDistance = 0.0;  ///< ParaView's scalar opacity unit distance; 0 = mean cell edge.
+};
+
+struct FrameSettings {
+  int orbitFrames = 0;        ///< > 0: render N frames orbiting the focal point about view-up.
+  double orbitDegrees = 360.0;
+};
+
+/// The whole scene.
+struct SceneDesc {
+  InputDesc input;
+  VisualModel model = VisualModel::Tensor;
+  Placement placement = Placement::Sample;
+  Preset preset = Preset::Physical;
+  CameraSettings camera;
+  ImageSettings image;
+  SamplingSettings sampling;
+  LightSettings light;
+  OpticsSettings optics;
+  TransferFunctionSettings transferFunction;
+  FrameSettings frames;
+  std::string output = "out/render.exr";
+  int threads = 0;
+  std::string sourceText;  ///< The JSON the scene was read from, with overrides applied.
+};
+
+/// Parses scene JSON text; `source` names it in errors ("<source>: <key>: <what>").
+/// `overrides` are "dotted.key=value" strings applied on top (value parsed as JSON, or taken as a
+/// string when it is not valid JSON).
+SceneDesc parseScene(const std::string& jsonText, const std::string& source,
+                     const std::vector<std::string>& overrides = {});
+
+/// The built-in default scene (wavy vortex flow, tensor method) as JSON text.
+std::string defaultSceneJson();
+
+}  // namespace vrf::render

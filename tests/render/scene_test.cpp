@@ -1,0 +1,103 @@
+#include "vrf/render/scene.h"
+
+#include <gtest/gtest.h>
+
+#include "vrf/core/error.h"
+
+namespace vrf::render {
+namespace {
+
+std::string errorOf(const std::string& json, const std::vector<std::string>& overrides = {}) {
+  try {
+    parseScene(json, "s.json", overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, DefaultsWhenOnlyInputIsGiven) {
+  const SceneDesc s = parseScene(R"({"input": "mesh.vtu"})", "s.json");
+  EXPECT_EQ(s.input.file, "mesh.vtu");
+  EXPECT_EQ(s.model, VisualModel::Tensor);
+  EXPECT_EQ(s.placement, Placement::Sample);
+  EXPECT_TRUE(s.camera.automatic);
+  EXPECT_EQ(s.image.width, 512);
+  EXPECT_DOUBLE_EQ(s.optics.ambient, 0.1);
+  EXPECT_DOUBLE_EQ(s.optics.shininess, 20.0);
+  EXPECT_EQ(s.light.kind, LightKind::Headlight);
+  EXPECT_EQ(s.sampling.traversal, TraversalKind::FaceWalk);
+}
+
+TEST(Scene, ReadsEveryDocumentedSection) {
+  const SceneDesc s = parseScene(R"({
+    "input": {"generator": "abc", "resolution": [4, 5, 6], "jitter": 0.1, "parameters": {"A": 1}},
+    "model": "eigen", "placement": "node", "preset": "paper2012",
+    "camera": {"position": [1, 2, 3], "focal_point": [0, 0, 0], "view_up": [0, 1, 0],
+               "view_angle": 45, "parallel_scale": 2, "projection": "orthographic"},
+    "image": {"width": 64, "height": 32, "half": true, "depth": true, "sample_count": true},
+    "sampling": {"step": 0.01, "traversal": "all-hits"},
+    "light": {"type": "directional", "direction": [0, 0, 2]},
+    "optics": {"sigma0": 80, "albedo": [1, 0.5, 0.25], "eigen_direction": "light"},
+    "transfer_function": {"array": "p", "colors": [[0, 0, 0, 1], [1, 1, 0, 0]],
+                          "opacities": [[0, 0], [1, 0.5]], "unit_distance": 0.1},
+    "frames": {"orbit": 12},
+    "output": "a.exr", "threads": 2})",
+                                 "s.json");
+  EXPECT_EQ(s.input.generator, "abc");
+  EXPECT_EQ(s.input.resolution, (std::vector<int>{4, 5, 6}));
+  EXPECT_EQ(s.input.parameters.at("A"), "1");
+  EXPECT_EQ(s.model, VisualModel::Eigen);
+  EXPECT_EQ(s.placement, Placement::Node);
+  EXPECT_EQ(s.preset, Preset::Paper2012);
+  EXPECT_FALSE(s.camera.automatic);
+  EXPECT_EQ(s.camera.desc.position, Vec3d(1, 2, 3));
+  EXPECT_EQ(s.camera.desc.projection, Projection::Orthographic);
+  EXPECT_DOUBLE_EQ(s.camera.desc.viewAngle, 45.0);
+  EXPECT_TRUE(s.image.half);
+  EXPECT_EQ(s.sampling.traversal, TraversalKind::AllHits);
+  EXPECT_EQ(s.light.direction, Vec3d(0, 0, 1));  // normalised
+  EXPECT_EQ(s.optics.eigenDirection, EigenDirection::Light);
+  ASSERT_EQ(s.transferFunction.opacities.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.transferFunction.opacities[1][1], 0.5);
+  EXPECT_EQ(s.frames.orbitFrames, 12);
+  EXPECT_EQ(s.threads, 2);
+}
+
+TEST(Scene, OverridesApplyOnTopAndParseAsJsonOrText) {
+  const SceneDesc s = parseScene(R"({"input": "m.vtu"})", "s.json",
+                                 {"model=eigen", "image.width=100", "camera.position=[0,-5,0]",
+                                  "camera.focal_point=[0,0,0]", "input.velocity_array=U"});
+  EXPECT_EQ(s.model, VisualModel::Eigen);
+  EXPECT_EQ(s.image.width, 100);
+  EXPECT_EQ(s.camera.desc.position, Vec3d(0, -5, 0));
+  EXPECT_EQ(s.input.file, "m.vtu");
+  EXPECT_EQ(s.input.velocityArray, "U");
+}
+
+TEST(Scene, ErrorsNameTheKeyAndTheProblem) {
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "camra": {}})"),
+            "s.json: camra: unknown key (see docs/scene.md for the schema)");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "camera": {"fov": 3}})"),
+            "s.json: camera.fov: unknown key (see docs/scene.md for the schema)");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "model": "vector"})"),
+            "s.json: model: must be one of tensor, eigen, scalar, got \"vector\"");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "image": {"width": 0}})"),
+            "s.json: image.width: must be in [1, 32768], got 0");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "camera": {"position": [1, 2]}})"),
+            "s.json: camera.position: must be an array of 3 numbers");
+  EXPECT_EQ(errorOf(R"({"model": "tensor"})"), "s.json: input: missing: give a mesh file or a generator");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu",)"), "s.json: byte 19: invalid JSON");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu"})", {"novalue"}), "s.json: --set novalue: expected key=value");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "transfer_function": {"opacities": [[1, 0], [0, 1]]}})"),
+            "s.json: transfer_function.opacities: values must increase");
+}
+
+TEST(Scene, DefaultSceneParses) {
+  const SceneDesc s = parseScene(defaultSceneJson(), "default");
+  EXPECT_EQ(s.input.generator, "wavy-vortex");
+  EXPECT_EQ(s.camera.desc.projection, Projection::Orthographic);
+}
+
+}  // namespace
+}  // namespace vrf::render
