@@ -10,5 +10,7 @@ namespace vrf::app {
 
 void registerInfoCommand(CLI::App& app);
 void registerGenerateCommand(CLI::App& app);
+void registerDeriveCommand(CLI::App& app);
+void registerRenderCommand(CLI::App& app);
 
 }  // namespace vrf::app

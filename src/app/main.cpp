@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vrf::app::registerInfoCommand(app);
   vrf::app::registerGenerateCommand(app);
+  vrf::app::registerDeriveCommand(app);
+  vrf::app::registerRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -43,6 +43,8 @@ class Camera {
   CameraRay ray(double px, double py) const;
 
   const CameraDesc& desc() const { return desc_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
   const Vec3d& forward() const { return forward_; }
   const Vec3d& right() const { return right_; }
   const Vec3d& up() const { return up_; }

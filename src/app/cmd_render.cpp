@@ -1,0 +1,80 @@
+// `vrf render [SCENE.json] [--input FILE] [--set key=value ...] [-o out.exr]`: renders a scene
+// to OpenEXR (+ PNG preview). With no scene file, --input names the mesh and --set the rest;
+// --default-scene renders the built-in default scene.
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "vrf/core/atomic_file.h"
+#include "vrf/core/error.h"
+#include "vrf/render/render_job.h"
+#include "vrf/render/scene.h"
+
+namespace vrf::app {
+namespace {
+
+struct RenderOptions {
+  std::string scene;
+  std::string input;
+  std::vector<std::string> sets;
+  std::string output;
+  int threads = -1;
+  bool quiet = false;
+  bool defaultScene = false;
+  std::string invalid = "error";
+};
+
+void runRender(const RenderOptions& o) {
+  std::string text, source;
+  std::filesystem::path directory = ".";
+  if (!o.scene.empty()) {
+    text = readWholeFile(o.scene);
+    source = o.scene;
+    directory = std::filesystem::path(o.scene).parent_path();
+    if (directory.empty()) directory = ".";
+  } else if (o.defaultScene) {
+    text = render::defaultSceneJson();
+    source = "default scene";
+  } else if (!o.input.empty()) {
+    text = nlohmann::json{{"input", o.input}}.dump();
+    source = "command line";
+  } else {
+    throwInputError("vrf render", "", "give a scene file, --input FILE or --default-scene");
+  }
+  std::vector<std::string> overrides;
+  if (!o.scene.empty() && !o.input.empty()) overrides.push_back("input=" + nlohmann::json(o.input).dump());
+  if (!o.output.empty()) overrides.push_back("output=" + nlohmann::json(o.output).dump());
+  if (o.threads >= 0) overrides.push_back("threads=" + std::to_string(o.threads));
+  overrides.insert(overrides.end(), o.sets.begin(), o.sets.end());
+  const render::SceneDesc scene = render::parseScene(text, source, overrides);
+  render::RenderJobOptions job;
+  job.sceneDirectory = directory;
+  job.quiet = o.quiet;
+  job.validation = o.invalid == "warn" ? mesh::ValidationPolicy::Warn : mesh::ValidationPolicy::Error;
+  const render::RenderReport report = render::runRenderJob(scene, job);
+  if (!o.quiet)
+    for (const auto& file : report.exrFiles) std::fprintf(stderr, "vrf: wrote %s\n", file.c_str());
+}
+
+}  // namespace
+
+void registerRenderCommand(CLI::App& app) {
+  auto options = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene to OpenEXR (+ PNG preview)");
+  cmd->add_option("scene", options->scene, "Scene file (JSON; schema in docs/scene.md)");
+  cmd->add_option("--input", options->input, "Mesh file (.vtk/.vtu/.pvtu); replaces the scene's input");
+  cmd->add_option("--set", options->sets, "Override a scene key: key=value (repeatable), e.g. --set model=eigen")
+      ->allow_extra_args(false);
+  cmd->add_option("-o,--output", options->output, "Output EXR path (PNG preview beside it)");
+  cmd->add_option("--threads", options->threads, "TBB threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  cmd->add_flag("--quiet", options->quiet, "No progress and no timing summary on stderr");
+  cmd->add_flag("--default-scene", options->defaultScene, "Render the built-in default scene");
+  cmd->add_option("--invalid", options->invalid, "Invalid cells or NaN/Inf values: error (default) or warn")
+      ->check(CLI::IsMember({"error", "warn"}));
+  cmd->callback([options] { runRender(*options); });
+}
+
+}  // namespace vrf::app

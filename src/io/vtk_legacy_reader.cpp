@@ -1,0 +1,444 @@
+#include "vrf/io/vtk_legacy_reader.h"
+
+#include <array>
+#include <limits>
+#include <optional>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "legacy_cursor.h"
+#include "vrf/core/error.h"
+#include "vrf/mesh/mesh_builder.h"
+
+namespace vrf::io {
+namespace {
+
+using legacy::Cursor;
+using legacy::equalsIgnoreCase;
+using legacy::LegacyType;
+
+/// Most components an array may declare (VTK writes at most 9; FIELD arrays may hold more).
+constexpr std::int64_t kMaxComponents = 1 << 16;
+
+/// Cells as offsets into one connectivity array: both CELLS layouts end up here.
+struct CellBlock {
+  std::vector<std::int64_t> offsets;  ///< cells + 1 entries, offsets.front() == 0.
+  std::vector<std::int64_t> connectivity;
+  std::uint64_t cells() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+};
+
+/// Which attribute section is being read.
+enum class Section { None, Point, Cell };
+
+const char* sectionName(Section section) { return section == Section::Point ? "POINT_DATA" : "CELL_DATA"; }
+
+bool isStringType(std::string_view name) {
+  return equalsIgnoreCase(name, "string") || equalsIgnoreCase(name, "utf8_string");
+}
+
+/// Expands VTK's symmetric TENSORS6 order (xx yy zz xy yz xz) to 9 row-major components.
+std::vector<float> expandSymmetricTensors(const std::vector<float>& six) {
+  static constexpr std::array<std::size_t, 9> kFrom{0, 3, 5, 3, 1, 4, 5, 4, 2};
+  std::vector<float> nine(six.size() / 6 * 9);
+  for (std::size_t t = 0; t < six.size() / 6; ++t)
+    for (std::size_t c = 0; c < 9; ++c) nine[t * 9 + c] = six[t * 6 + kFrom[c]];
+  return nine;
+}
+
+/// Parses the whole file into points, cells and arrays, then hands them to MeshBuilder.
+class LegacyParser {
+ public:
+  LegacyParser(std::string_view bytes, const std::string& source) : cursor_(bytes, source), source_(source) {}
+
+  mesh::HexMesh parse(bool* isBinary) {
+    readHeader();
+    if (isBinary) *isBinary = cursor_.binary();
+    while (const std::optional<std::string_view> keyword = cursor_.nextToken()) readKeyword(*keyword);
+    return build();
+  }
+
+ private:
+  void readHeader() {
+    const std::optional<std::string_view> first = cursor_.readLine();
+    constexpr std::string_view kMagic = "# vtk DataFile Version";
+    if (!first || first->size() < kMagic.size() || !equalsIgnoreCase(first->substr(0, kMagic.size()), kMagic))
+      cursor_.failAtLine(0, "not a VTK legacy file: the first line must start with '# vtk DataFile Version'");
+    if (!cursor_.readLine()) cursor_.failAtLine(cursor_.position(), "unexpected end of file, expected the title line");
+    const std::string_view format = cursor_.requireToken("ASCII or BINARY");
+    if (equalsIgnoreCase(format, "BINARY"))
+      cursor_.setBinary(true);
+    else if (!equalsIgnoreCase(format, "ASCII"))
+      cursor_.fail("the file type must be ASCII or BINARY, got '" + std::string(format) + "'");
+    if (!equalsIgnoreCase(cursor_.requireToken("DATASET"), "DATASET"))
+      cursor_.fail("expected DATASET after the file type");
+    const std::string_view dataset = cursor_.requireToken("the DATASET type");
+    if (!equalsIgnoreCase(dataset, "UNSTRUCTURED_GRID"))
+      cursor_.fail("unsupported DATASET '" + std::string(dataset) + "' (vrf reads UNSTRUCTURED_GRID only)");
+  }
+
+  void readKeyword(std::string_view keyword) {
+    if (equalsIgnoreCase(keyword, "POINT_DATA") || equalsIgnoreCase(keyword, "CELL_DATA")) {
+      startSection(equalsIgnoreCase(keyword, "POINT_DATA") ? Section::Point : Section::Cell);
+    } else if (section_ == Section::None) {
+      readGeometryKeyword(keyword);
+    } else if (!readAttribute(keyword)) {
+      cursor_.fail("unknown keyword '" + std::string(keyword) + "' in " + sectionName(section_));
+    }
+  }
+
+  void readGeometryKeyword(std::string_view keyword) {
+    if (equalsIgnoreCase(keyword, "POINTS")) {
+      readPoints();
+    } else if (equalsIgnoreCase(keyword, "CELLS")) {
+      readCells();
+    } else if (equalsIgnoreCase(keyword, "CELL_TYPES")) {
+      readCellTypes();
+    } else if (equalsIgnoreCase(keyword, "FIELD")) {
+      readField(Section::None, 0);  // dataset field data (TIME, CYCLE, ...): parsed and dropped
+    } else {
+      cursor_.fail("unknown keyword '" + std::string(keyword) +
+                   "' in UNSTRUCTURED_GRID (expected POINTS, CELLS, CELL_TYPES, FIELD, POINT_DATA or CELL_DATA)");
+    }
+  }
+
+  // ---- geometry ----------------------------------------------------------------------------
+
+  void readPoints() {
+    if (havePoints_) cursor_.fail("second POINTS section");
+    const std::uint64_t count = cursor_.readCount("POINTS count");
+    const LegacyType type = readType("POINTS");
+    const std::vector<float> xyz = cursor_.readValues<float>(type, checkedProduct(count, 3), "POINTS");
+    skipMetadata(3);
+    points_.resize(xyz.size() / 3);
+    for (std::size_t i = 0; i < points_.size(); ++i) points_[i] = Vec3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    havePoints_ = true;
+  }
+
+  void readCells() {
+    if (haveCells_) cursor_.fail("second CELLS section");
+    cellsPos_ = cursor_.lastTokenStart();
+    const std::uint64_t first = cursor_.readCount("CELLS count");
+    const std::uint64_t second = cursor_.readCount("CELLS size");
+    // The 5.1 layout announces itself with an OFFSETS array; earlier files hold "k id..." records.
+    if (cursor_.peekKeyword("OFFSETS"))
+      readOffsetCells(first, second);
+    else if (first > 0 || second > 0)
+      readClassicCells(first, second);
+    haveCells_ = true;
+    checkCellTypeCount();
+  }
+
+  void readClassicCells(std::uint64_t cells, std::uint64_t size) {
+    static constexpr LegacyType kInt32{ScalarType::Int32, 4, false};
+    // Every record holds at least its node count, so `cells` can never exceed `size`.
+    if (cells > size)
+      cursor_.failAtLine(cellsPos_, "CELLS declares " + std::to_string(cells) + " cells in only " +
+                                        std::to_string(size) + " values");
+    std::vector<std::int64_t> stream = cursor_.readValues<std::int64_t>(kInt32, size, "CELLS");
+    // Squeeze the node counts out in place: the write position never passes the read position.
+    cells_.offsets.assign(static_cast<std::size_t>(cells) + 1, 0);
+    std::size_t read = 0;
+    std::size_t write = 0;
+    for (std::size_t cell = 0; cell < cells; ++cell) {
+      if (read >= stream.size())
+        cursor_.failAtLine(cellsPos_, "CELLS size " + std::to_string(size) + " ends inside cell " +
+                                          std::to_string(cell) + " of " + std::to_string(cells));
+      const std::int64_t nodes = stream[read];
+      if (nodes < 0 || static_cast<std::uint64_t>(nodes) > stream.size() - read - 1)
+        cursor_.failAtLine(cellsPos_, "cell " + std::to_string(cell) + " declares " + std::to_string(nodes) +
+                                          " nodes, which runs past the CELLS size " + std::to_string(size));
+      ++read;
+      for (std::int64_t k = 0; k < nodes; ++k) stream[write++] = stream[read++];
+      cells_.offsets[cell + 1] = static_cast<std::int64_t>(write);
+    }
+    if (read != stream.size())
+      cursor_.failAtLine(cellsPos_, "CELLS size " + std::to_string(size) + " does not match its " +
+                                        std::to_string(cells) + " records, which hold " + std::to_string(read) +
+                                        " values");
+    stream.resize(write);
+    cells_.connectivity = std::move(stream);
+  }
+
+  void readOffsetCells(std::uint64_t offsetCount, std::uint64_t connectivityCount) {
+    cursor_.requireToken("OFFSETS");
+    const LegacyType offsetType = readIntegerType("OFFSETS");
+    cells_.offsets = cursor_.readValues<std::int64_t>(offsetType, offsetCount, "OFFSETS");
+    skipMetadata(1);
+    if (!equalsIgnoreCase(cursor_.requireToken("CONNECTIVITY"), "CONNECTIVITY"))
+      cursor_.fail("expected CONNECTIVITY after the OFFSETS array");
+    const LegacyType connectivityType = readIntegerType("CONNECTIVITY");
+    cells_.connectivity = cursor_.readValues<std::int64_t>(connectivityType, connectivityCount, "CONNECTIVITY");
+    skipMetadata(1);
+    if (cells_.offsets.empty()) {
+      if (!cells_.connectivity.empty())
+        cursor_.failAtLine(cellsPos_, "CONNECTIVITY holds values but there are no OFFSETS");
+      return;
+    }
+    if (cells_.offsets.front() != 0)
+      cursor_.failAtLine(cellsPos_, "the first offset is " + std::to_string(cells_.offsets.front()) + ", not 0");
+    for (std::size_t i = 1; i < cells_.offsets.size(); ++i)
+      if (cells_.offsets[i] < cells_.offsets[i - 1])
+        cursor_.failAtLine(cellsPos_, "OFFSETS decrease at entry " + std::to_string(i) + " (" +
+                                          std::to_string(cells_.offsets[i - 1]) + " then " +
+                                          std::to_string(cells_.offsets[i]) + ")");
+    if (static_cast<std::uint64_t>(cells_.offsets.back()) != connectivityCount)
+      cursor_.failAtLine(cellsPos_, "the last offset " + std::to_string(cells_.offsets.back()) +
+                                        " does not match the CONNECTIVITY size " + std::to_string(connectivityCount));
+  }
+
+  void readCellTypes() {
+    static constexpr LegacyType kInt32{ScalarType::Int32, 4, false};
+    if (haveCellTypes_) cursor_.fail("second CELL_TYPES section");
+    cellTypesPos_ = cursor_.lastTokenStart();
+    const std::uint64_t count = cursor_.readCount("CELL_TYPES count");
+    const std::vector<std::int64_t> codes = cursor_.readValues<std::int64_t>(kInt32, count, "CELL_TYPES");
+    cellTypes_.resize(codes.size());
+    for (std::size_t i = 0; i < codes.size(); ++i) {
+      if (codes[i] < 0 || codes[i] > 255)
+        cursor_.failAtLine(cellTypesPos_, "cell " + std::to_string(i) + " has type " + std::to_string(codes[i]) +
+                                              ", which is not a VTK cell type code (0..255)");
+      cellTypes_[i] = static_cast<std::uint8_t>(codes[i]);
+    }
+    haveCellTypes_ = true;
+    checkCellTypeCount();
+  }
+
+  void checkCellTypeCount() const {
+    if (haveCells_ && haveCellTypes_ && cells_.cells() != cellTypes_.size())
+      cursor_.failAtLine(cellTypesPos_, "CELL_TYPES declares " + std::to_string(cellTypes_.size()) +
+                                            " cells but CELLS declares " + std::to_string(cells_.cells()));
+  }
+
+  std::uint64_t cellCount() const { return haveCells_ ? cells_.cells() : cellTypes_.size(); }
+
+  // ---- attributes --------------------------------------------------------------------------
+
+  void startSection(Section section) {
+    const bool point = section == Section::Point;
+    const std::uint64_t count = cursor_.readCount(std::string(sectionName(section)) + " count");
+    if (point && !havePoints_) cursor_.fail("POINT_DATA before POINTS");
+    const std::uint64_t expected = point ? points_.size() : cellCount();
+    if (count != expected)
+      cursor_.fail(std::string(sectionName(section)) + " " + std::to_string(count) + " does not match the " +
+                   std::to_string(expected) + (point ? " points" : " cells"));
+    section_ = section;
+    sectionTuples_ = count;
+  }
+
+  /// Reads one attribute of the current section; false if `keyword` is not one.
+  bool readAttribute(std::string_view keyword) {
+    const auto is = [&](std::string_view name) { return equalsIgnoreCase(keyword, name); };
+    if (is("SCALARS")) {
+      readScalars();
+    } else if (is("VECTORS") || is("NORMALS")) {
+      readAttributeArray(keyword, 3, false);
+    } else if (is("TENSORS")) {
+      readAttributeArray(keyword, 9, false);
+    } else if (is("TENSORS6")) {
+      readAttributeArray(keyword, 6, true);
+    } else if (is("GLOBAL_IDS") || is("PEDIGREE_IDS") || is("EDGE_FLAGS")) {
+      readAttributeArray(keyword, 1, false);
+    } else if (is("TEXTURE_COORDINATES")) {
+      const std::string name = legacy::decodeName(cursor_.requireToken("TEXTURE_COORDINATES name"));
+      const auto dim = static_cast<int>(cursor_.readInteger("TEXTURE_COORDINATES dimension", 1, 3));
+      readArrayData(name, dim, readType("TEXTURE_COORDINATES"), false, section_, sectionTuples_);
+    } else if (is("COLOR_SCALARS")) {
+      skipColorScalars();
+    } else if (is("LOOKUP_TABLE")) {
+      skipLookupTable();
+    } else if (is("FIELD")) {
+      readField(section_, sectionTuples_);
+    } else {
+      return false;
+    }
+    return true;
+  }
+
+  void readScalars() {
+    const std::string name = legacy::decodeName(cursor_.requireToken("SCALARS name"));
+    const LegacyType type = readType("SCALARS");
+    int components = 1;
+    bool lookupTable = false;
+    if (const std::optional<std::string_view> token = cursor_.tokenOnLine()) {
+      if (equalsIgnoreCase(*token, "LOOKUP_TABLE"))
+        lookupTable = true;
+      else
+        components = static_cast<int>(cursor_.parseInteger(*token, "SCALARS component count", 1, kMaxComponents));
+    }
+    // VTK requires "LOOKUP_TABLE name" here; accept its absence as other readers do.
+    if (!lookupTable && cursor_.peekKeyword("LOOKUP_TABLE")) {
+      cursor_.nextToken();
+      lookupTable = true;
+    }
+    if (lookupTable) cursor_.requireToken("the LOOKUP_TABLE name");
+    readArrayData(name, components, type, false, section_, sectionTuples_);
+  }
+
+  void readAttributeArray(std::string_view keyword, int components, bool symmetricTensor) {
+    const std::string name = legacy::decodeName(cursor_.requireToken(std::string(keyword) + " name"));
+    const std::string_view typeName = cursor_.requireToken(std::string(keyword) + " type");
+    if (isStringType(typeName)) {  // PEDIGREE_IDS may be strings: nothing vrf can render
+      cursor_.skipStrings(sectionTuples_, keyword);
+      skipMetadata(1);
+      return;
+    }
+    readArrayData(name, components, typeFromName(typeName, keyword), symmetricTensor, section_, sectionTuples_);
+  }
+
+  /// Reads `tuples` x `components` values and stores them in `section` (dropped for None).
+  void readArrayData(const std::string& name, int components, const LegacyType& type, bool symmetricTensor,
+                     Section section, std::uint64_t tuples) {
+    const std::string what = "array '" + name + "'";
+    const std::uint64_t count = checkedProduct(tuples, static_cast<std::uint64_t>(components));
+    if (section == Section::Point && name == "GlobalNodeIds" && components == 1 && !isFloating(type.type)) {
+      globalNodeIds_ = cursor_.readValues<std::int64_t>(type, count, what);
+      skipMetadata(components);
+      return;
+    }
+    std::vector<float> values = cursor_.readValues<float>(type, count, what);
+    skipMetadata(components);
+    if (section == Section::None) return;
+    mesh::DataArray array;
+    array.name = name;
+    array.components = symmetricTensor ? 9 : components;
+    array.values = symmetricTensor ? expandSymmetricTensors(values) : std::move(values);
+    array.sourceType = type.type;
+    (section == Section::Point ? pointData_ : cellData_).add(std::move(array));
+  }
+
+  /// FIELD name n, then n arrays "name components tuples type" (or "NULL_ARRAY").
+  void readField(Section section, std::uint64_t tuples) {
+    cursor_.requireToken("FIELD name");
+    const std::uint64_t arrays = cursor_.readCount("FIELD array count");
+    for (std::uint64_t i = 0; i < arrays; ++i) {
+      const std::string_view token = cursor_.requireToken("a FIELD array name");
+      if (token == "NULL_ARRAY") continue;  // VTK writes this for arrays it could not write
+      const std::string name = legacy::decodeName(token);
+      const auto components = static_cast<int>(cursor_.readInteger("FIELD array component count", 1, kMaxComponents));
+      const std::uint64_t arrayTuples = cursor_.readCount("FIELD array tuple count");
+      const std::string_view typeName = cursor_.requireToken("FIELD array type");
+      if (section != Section::None && arrayTuples != tuples)
+        cursor_.fail("FIELD array '" + name + "' has " + std::to_string(arrayTuples) + " tuples but " +
+                     sectionName(section) + " has " + std::to_string(tuples));
+      if (isStringType(typeName)) {
+        cursor_.skipStrings(checkedProduct(arrayTuples, static_cast<std::uint64_t>(components)), name);
+        skipMetadata(components);
+        continue;
+      }
+      readArrayData(name, components, typeFromName(typeName, "FIELD array '" + name + "'"), false, section,
+                    arrayTuples);
+    }
+  }
+
+  void skipColorScalars() {
+    cursor_.requireToken("COLOR_SCALARS name");
+    const std::uint64_t components = static_cast<std::uint64_t>(cursor_.readInteger("COLOR_SCALARS size", 1, 16));
+    // Stored as floats in ASCII and as unsigned bytes in BINARY; colours are not rendered.
+    const LegacyType type = cursor_.binary() ? LegacyType{ScalarType::UInt8, 1, false} : LegacyType{};
+    cursor_.readValues<float>(type, checkedProduct(sectionTuples_, components), "COLOR_SCALARS");
+    skipMetadata(static_cast<int>(components));
+  }
+
+  void skipLookupTable() {
+    cursor_.requireToken("LOOKUP_TABLE name");
+    const std::uint64_t entries = cursor_.readCount("LOOKUP_TABLE size");
+    const LegacyType type = cursor_.binary() ? LegacyType{ScalarType::UInt8, 1, false} : LegacyType{};
+    cursor_.readValues<float>(type, checkedProduct(entries, 4), "LOOKUP_TABLE");
+  }
+
+  /// Skips a METADATA block (COMPONENT_NAMES, INFORMATION keys) that VTK 8+ writes after an
+  /// array. It ends at a blank line; component names take one line each and may be blank.
+  void skipMetadata(int components) {
+    if (!cursor_.peekKeyword("METADATA")) return;
+    cursor_.nextToken();
+    cursor_.readLine();  // the rest of the METADATA line
+    while (const std::optional<std::string_view> line = cursor_.readLine()) {
+      const std::size_t first = line->find_first_not_of(" \t\r");
+      if (first == std::string_view::npos) return;
+      const std::string_view text = line->substr(first);
+      constexpr std::string_view kNames = "COMPONENT_NAMES";
+      if (text.size() >= kNames.size() && equalsIgnoreCase(text.substr(0, kNames.size()), kNames))
+        for (int i = 0; i < components; ++i)
+          if (!cursor_.readLine())
+            cursor_.failAtLine(cursor_.position(), "unexpected end of file in METADATA COMPONENT_NAMES");
+      // INFORMATION headers, their NAME/DATA lines and anything else VTK does not know are skipped.
+    }
+  }
+
+  // ---- helpers -----------------------------------------------------------------------------
+
+  LegacyType readType(std::string_view what) {
+    return typeFromName(cursor_.requireToken(std::string(what) + " type"), what);
+  }
+
+  LegacyType typeFromName(std::string_view name, std::string_view what) const {
+    const std::optional<LegacyType> type = legacy::parseLegacyType(name);
+    if (!type)
+      cursor_.fail(std::string(what) + ": unknown data type '" + std::string(name) +
+                   "' (expected float, double, int, vtktypeint64, ...)");
+    return *type;
+  }
+
+  LegacyType readIntegerType(std::string_view what) {
+    const LegacyType type = readType(what);
+    if (isFloating(type.type))
+      cursor_.fail(std::string(what) + " must have an integer type, got '" +
+                   std::string(xmlName(type.type)) + "'");
+    return type;
+  }
+
+  std::uint64_t checkedProduct(std::uint64_t a, std::uint64_t b) const {
+    if (b != 0 && a > std::numeric_limits<std::uint64_t>::max() / b)
+      cursor_.fail("count " + std::to_string(a) + " x " + std::to_string(b) + " is too large");
+    return a * b;
+  }
+
+  mesh::HexMesh build() {
+    const std::size_t end = cursor_.position();
+    if (!havePoints_) cursor_.failAtLine(end, "missing POINTS section");
+    if (haveCells_ && !haveCellTypes_)
+      cursor_.failAtLine(cellsPos_, "missing CELL_TYPES section for the " + std::to_string(cells_.cells()) +
+                                        " cells declared here");
+    if (haveCellTypes_ && !haveCells_)
+      cursor_.failAtLine(cellTypesPos_, "missing CELLS section for the " + std::to_string(cellTypes_.size()) +
+                                            " cell types declared here");
+    mesh::MeshBuilder builder(source_);
+    builder.setPoints(std::move(points_));
+    builder.reserveCells(cells_.cells());
+    const std::span<const std::int64_t> ids(cells_.connectivity);
+    for (std::size_t cell = 0; cell < cells_.cells(); ++cell) {
+      const auto begin = static_cast<std::size_t>(cells_.offsets[cell]);
+      const auto size = static_cast<std::size_t>(cells_.offsets[cell + 1]) - begin;
+      builder.addCell(cell, cellTypes_[cell], ids.subspan(begin, size));
+    }
+    builder.pointData() = std::move(pointData_);
+    builder.cellData() = std::move(cellData_);
+    builder.globalNodeIds() = std::move(globalNodeIds_);
+    return builder.finish();
+  }
+
+  Cursor cursor_;
+  std::string source_;
+  Section section_ = Section::None;
+  std::uint64_t sectionTuples_ = 0;
+  std::vector<Vec3f> points_;
+  bool havePoints_ = false;
+  CellBlock cells_;
+  bool haveCells_ = false;
+  std::size_t cellsPos_ = 0;
+  std::vector<std::uint8_t> cellTypes_;
+  bool haveCellTypes_ = false;
+  std::size_t cellTypesPos_ = 0;
+  mesh::FieldSet pointData_;
+  mesh::FieldSet cellData_;
+  std::vector<std::int64_t> globalNodeIds_;
+};
+
+}  // namespace
+
+mesh::HexMesh parseVtkLegacy(std::string_view bytes, const std::string& source, bool* isBinary) {
+  return LegacyParser(bytes, source).parse(isBinary);
+}
+
+}  // namespace vrf::io

@@ -1,0 +1,361 @@
+#include "vrf/render/volume_renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+#include "vrf/core/error.h"
+#include "vrf/core/parallel.h"
+#include "vrf/field/gradient.h"
+#include "vrf/field/hex_shape.h"
+#include "vrf/render/inverse_trilinear.h"
+
+namespace vrf::render {
+namespace {
+
+using orientation::OrientationState;
+
+/// Two interval ends closer than this (relative to the larger |t|, at least 1) are one point:
+/// the traversal guarantees contiguity to ~1e-9, so consecutive cells form one stretch.
+constexpr double kContiguityTolerance = 1e-7;
+
+/// The scalar of scalar mode at every node: a component, or the magnitude, of a point array.
+void extractScalar(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source, PreparedField& out) {
+  const TransferFunctionSettings& tf = scene.transferFunction;
+  const mesh::DataArray* array = nullptr;
+  if (tf.array.empty()) {
+    field::GradientOptions options;
+    options.source = source;
+    options.velocityArray = scene.input.velocityArray;
+    array = &field::findVelocity(mesh, options);
+    out.scalarName = "speed";
+  } else {
+    array = mesh.pointData.find(tf.array);
+    if (array == nullptr) throwInputError(source, "transfer_function.array", "no point array named '" + tf.array + "'");
+    out.scalarName = tf.array;
+  }
+  if (tf.component >= array->components)
+    throwInputError(source, "transfer_function.component",
+                    "array '" + array->name + "' has " + std::to_string(array->components) + " components");
+  const auto comps = static_cast<std::size_t>(array->components);
+  out.scalar.resize(array->tuples());
+  for (std::size_t n = 0; n < out.scalar.size(); ++n) {
+    if (tf.component >= 0 || comps == 1) {
+      out.scalar[n] = array->values[n * comps + static_cast<std::size_t>(std::max(tf.component, 0))];
+    } else {
+      double s = 0.0;
+      for (std::size_t c = 0; c < comps; ++c) {
+        const double value = array->values[n * comps + c];
+        s += value * value;
+      }
+      out.scalar[n] = static_cast<float>(std::sqrt(s));
+    }
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (float v : out.scalar)
+    if (std::isfinite(v)) {
+      lo = std::min(lo, double(v));
+      hi = std::max(hi, double(v));
+    }
+  out.scalarMin = lo <= hi ? lo : 0.0;
+  out.scalarMax = lo <= hi ? hi : 1.0;
+}
+
+}  // namespace
+
+PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source) {
+  PreparedField out;
+  out.mesh = &mesh;
+  if (scene.model == VisualModel::Scalar) {
+    extractScalar(mesh, scene, source, out);
+    return out;
+  }
+  field::GradientOptions options;
+  options.source = source;
+  options.velocityArray = scene.input.velocityArray;
+  options.gradientArray = scene.input.gradientArray;
+  out.velocity = &field::findVelocity(mesh, options);
+  out.gradient = field::computeVelocityGradient(mesh, options).gradient;
+
+  orientation::OrientationConfig config;
+  config.method = scene.model == VisualModel::Eigen ? orientation::Method::Eigen : orientation::Method::Tensor;
+  config.placement = scene.placement == Placement::Node ? orientation::Placement::Node : orientation::Placement::Sample;
+  config.tensor.epsU = scene.optics.epsilonU;
+  config.eigen.epsJ = scene.optics.epsilonJ;
+  config.eigen.tau = scene.optics.tau;
+  orientation::ScaleOverrides overrides;
+  if (scene.optics.alignmentShear >= 0.0) overrides.s0 = scene.optics.alignmentShear;
+  out.orientation = orientation::calibrate(config, orientation::measureScales(out.gradient, out.velocity), overrides);
+  if (config.placement == orientation::Placement::Node)
+    out.nodeStates = orientation::computeNodeStates(out.orientation, out.gradient, out.velocity);
+  return out;
+}
+
+double defaultStep(const mesh::HexMesh& mesh) {
+  if (mesh.cells.empty()) return 1.0;
+  const std::size_t stride = std::max<std::size_t>(1, mesh.cells.size() / 100000);
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t c = 0; c < mesh.cells.size(); c += stride) {
+    const mesh::Hex& h = mesh.cells[c];
+    double shortest = std::numeric_limits<double>::infinity();
+    for (int corner = 0; corner < 8; ++corner)
+      for (int axis = 0; axis < 3; ++axis) {
+        const int other = field::kHexEdgeNeighbour[static_cast<std::size_t>(corner)][static_cast<std::size_t>(axis)];
+        if (other < corner) continue;
+        const double edge = (mesh.points[h[static_cast<std::size_t>(other)]] - mesh.points[h[static_cast<std::size_t>(corner)]])
+                                .cast<double>().norm();
+        if (edge > 0.0) shortest = std::min(shortest, edge);
+      }
+    if (std::isfinite(shortest)) {
+      sum += shortest;
+      ++count;
+    }
+  }
+  return count > 0 ? 0.5 * sum / static_cast<double>(count) : 1.0;
+}
+
+RenderParameters resolveParameters(const SceneDesc& scene, const PreparedField& field) {
+  RenderParameters p;
+  const mesh::HexMesh& mesh = *field.mesh;
+  p.model = scene.model;
+  p.preset = scene.preset;
+  p.step = scene.sampling.step > 0.0 ? scene.sampling.step : defaultStep(mesh);
+  const Bounds3f bounds = mesh.bounds();
+  const Vec3d extent = bounds.empty() ? Vec3d::Ones() : Vec3d((bounds.upper - bounds.lower).cast<double>());
+  // Default: optical depth 10 across an eighth of the thinnest extent, the "turbid Kalliroscope"
+  // look of vrf-model.md §3.3 (sigma0·d = 10 for a Taylor–Couette gap d of 1/8 of the height).
+  const double thinnest = std::max(extent.minCoeff(), 1e-30);
+  p.sigma0 = scene.optics.sigma0 > 0.0 ? scene.optics.sigma0 : 80.0 / thinnest;
+  p.earlyTermination = scene.sampling.earlyTermination;
+  p.light = scene.light.kind;
+  p.lightDirection = scene.light.direction;
+  p.lightIntensity = scene.light.intensity;
+  p.albedo = Vec3d(scene.optics.albedo[0], scene.optics.albedo[1], scene.optics.albedo[2]);
+  p.ambient = scene.optics.ambient;
+  p.diffuse = scene.optics.diffuse;
+  p.specular = scene.optics.specular;
+  p.lobe = orientation::GlossyLobe(scene.optics.shininess);
+  p.eigenDirection = scene.optics.eigenDirection == EigenDirection::Light ? orientation::ReferenceDirection::Light
+                                                                          : orientation::ReferenceDirection::Half;
+  p.background = Vec3d(scene.optics.background[0], scene.optics.background[1], scene.optics.background[2]);
+  p.depthChannel = scene.image.depthChannel;
+  p.depthThreshold = scene.image.depthThreshold;
+  p.sampleCountChannel = scene.image.sampleCountChannel;
+  if (scene.model == VisualModel::Scalar) {
+    const TransferFunctionSettings& tf = scene.transferFunction;
+    const double unit = tf.unitDistance > 0.0 ? tf.unitDistance : 2.0 * defaultStep(mesh);
+    auto colors = tf.colors;
+    auto opacities = tf.opacities;
+    if (colors.empty()) colors = {{field.scalarMin, 0, 0, 0}, {field.scalarMax, 1, 1, 1}};
+    if (opacities.empty()) opacities = {{field.scalarMin, 0}, {field.scalarMax, 1}};
+    p.transferFunction.emplace(colors, opacities, unit);
+  }
+  return p;
+}
+
+VolumeRenderer::VolumeRenderer(const PreparedField& field, const accel::CellTraversal& traversal,
+                               RenderParameters parameters)
+    : field_(field), traversal_(traversal), parameters_(std::move(parameters)) {
+  if (!(parameters_.step > 0.0)) throwInputError("scene", "sampling.step", "must be positive");
+}
+
+namespace {
+
+/// Optical properties of one sample: extinction (per unit length) and premultiplication-ready
+/// colour; or, for the 2012 paper's preset, a per-sample opacity.
+struct SampleOptics {
+  double sigma = 0.0;
+  Vec3d color = Vec3d::Zero();
+  double paperAlpha = -1.0;  ///< >= 0: opacity of the sample itself (paper2012 preset).
+};
+
+/// The cell data an interval needs, fetched once per interval.
+struct CellData {
+  std::array<Vec3d, 8> x;
+  std::array<Mat3d, 8> j;
+  std::array<Vec3d, 8> u;
+  std::array<OrientationState, 8> states;
+  std::array<double, 8> scalar{};
+};
+
+}  // namespace
+
+RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalStats& stats) const {
+  const RenderParameters& p = parameters_;
+  const mesh::HexMesh& mesh = *field_.mesh;
+  const bool flake = p.model != VisualModel::Scalar;
+  const bool nodePlacement = flake && field_.orientation.placement == orientation::Placement::Node;
+  const Vec3d v = -cameraRay.direction;  // toward the eye
+  const Vec3d l = p.light == LightKind::Headlight ? v : p.lightDirection;
+  const Vec3d h = orientation::referenceDirection(orientation::ReferenceDirection::Half, l, v);
+  const double ds = p.step;
+
+  RayResult result;
+  double transmittance = 1.0;  // 1 - alpha, kept separately for accuracy near opaque
+  double stretchStart = -std::numeric_limits<double>::infinity();
+  double lastOut = -std::numeric_limits<double>::infinity();
+  bool pending = false;
+  double pendingT = 0.0, pendingLower = 0.0;
+  SampleOptics pendingOptics;
+  bool stopped = false;
+
+  const auto shade = [&](const OrientationState& s) {
+    SampleOptics o;
+    const Vec3d tint = p.albedo * p.lightIntensity;
+    if (p.preset == Preset::Paper2012) {
+      // Navratil et al. 2012: opacity = |n.v| per sample (eigen: from the light direction and
+      // I_rot when tumbling), lit by the flake intensity. Per sample, so step-dependent by design.
+      const double facing = p.model == VisualModel::Eigen ? orientation::response(s, l) : orientation::response(s, v);
+      o.paperAlpha = std::clamp(facing * p.sigma0 * ds, 0.0, 1.0);
+      const double intensity = p.model == VisualModel::Eigen
+                                   ? orientation::flakeIntensity(s, l, v, p.eigenDirection)
+                                   : p.diffuse * orientation::response(s, l) + p.specular * orientation::glossyResponse(s, h, p.lobe);
+      o.color = p.albedo * p.ambient + tint * intensity;
+      return o;
+    }
+    o.sigma = p.sigma0 * orientation::response(s, v);
+    double diffuse = p.diffuse * orientation::response(s, l);
+    double specular = p.specular * orientation::glossyResponse(s, h, p.lobe);
+    if (p.model == VisualModel::Eigen && p.eigenDirection == orientation::ReferenceDirection::Light)
+      specular = p.specular * orientation::glossyResponse(s, l, p.lobe);
+    o.color = p.albedo * p.ambient + tint * (diffuse + specular);
+    return o;
+  };
+
+  /// Composites one sample over the segment [lower, upper]; returns false once the ray is opaque.
+  const auto composite = [&](const SampleOptics& o, double t, double lower, double upper) {
+    const double length = std::max(0.0, upper - lower);
+    const double alpha = o.paperAlpha >= 0.0 ? o.paperAlpha
+                         : std::isinf(o.sigma) ? 1.0
+                                               : -std::expm1(-o.sigma * length);
+    result.color += transmittance * alpha * o.color;
+    const double before = 1.0 - transmittance;
+    transmittance *= 1.0 - alpha;
+    const double after = 1.0 - transmittance;
+    if (before < p.depthThreshold && after >= p.depthThreshold) result.depth = t;
+    return after < p.earlyTermination;
+  };
+
+  CellData cell;
+  auto sink = accel::makeSink([&](const accel::CellInterval& interval) {
+    const double scale = std::max({1.0, std::abs(interval.tIn), std::abs(lastOut)});
+    const bool contiguous = std::abs(interval.tIn - lastOut) <= kContiguityTolerance * scale;
+    if (pending) {
+      if (!contiguous) {
+        pending = false;
+        if (!composite(pendingOptics, pendingT, pendingLower, lastOut)) return stopped = true, false;
+      } else if (interval.tOut >= pendingT + 0.5 * ds) {
+        pending = false;
+        if (!composite(pendingOptics, pendingT, pendingLower, pendingT + 0.5 * ds)) return stopped = true, false;
+      }
+    }
+    if (!contiguous) stretchStart = interval.tIn;
+    lastOut = interval.tOut;
+
+    // First lattice point at or after tIn.
+    double k = std::ceil(interval.tIn / ds - 0.5);
+    while ((k + 0.5) * ds < interval.tIn) k += 1.0;
+    while (k > 0 && (k - 0.5) * ds >= interval.tIn) k -= 1.0;
+    if ((k + 0.5) * ds >= interval.tOut) return true;  // no sample in this cell
+
+    const mesh::Hex& hex = mesh.cells[interval.cell];
+    for (std::size_t i = 0; i < 8; ++i) {
+      const std::size_t n = hex[i];
+      cell.x[i] = mesh.points[n].cast<double>();
+      if (!flake) {
+        cell.scalar[i] = field_.scalar[n];
+      } else if (nodePlacement) {
+        cell.states[i] = field_.nodeStates.state(n);
+      } else {
+        cell.j[i] = field::gradientAt(field_.gradient, n);
+        cell.u[i] = field::vectorAt(*field_.velocity, n);
+      }
+    }
+    Vec3d xi = Vec3d::Constant(0.5);
+    for (; (k + 0.5) * ds < interval.tOut; k += 1.0) {
+      const double t = (k + 0.5) * ds;
+      if (inverseTrilinear(cell.x, cameraRay.origin + t * cameraRay.direction, xi) < 0) ++result.newtonFailures;
+      const std::array<double, 8> w = field::hexShape(xi);
+      SampleOptics o;
+      if (!flake) {
+        double s = 0.0;
+        for (std::size_t i = 0; i < 8; ++i) s += w[i] * cell.scalar[i];
+        o.sigma = p.transferFunction->extinction(s);
+        o.color = p.transferFunction->color(s);
+      } else if (nodePlacement) {
+        o = shade(orientation::sampleFromNodeStates(cell.states, w));
+      } else {
+        o = shade(orientation::sampleFromGradients(field_.orientation, cell.j, cell.u, w));
+      }
+      ++result.samples;
+      const double lower = std::max(t - 0.5 * ds, stretchStart);
+      if (t + 0.5 * ds <= interval.tOut) {
+        if (!composite(o, t, lower, t + 0.5 * ds)) return stopped = true, false;
+      } else {
+        pending = true;
+        pendingT = t;
+        pendingLower = lower;
+        pendingOptics = o;
+      }
+    }
+    return true;
+  });
+  accel::Ray ray;
+  ray.origin = cameraRay.origin;
+  ray.direction = cameraRay.direction;
+  ray.tMin = 0.0;
+  traversal_.intervals(ray, sink, stats);
+  if (pending && !stopped) composite(pendingOptics, pendingT, pendingLower, std::min(pendingT + 0.5 * ds, lastOut));
+  result.alpha = 1.0 - transmittance;
+  return result;
+}
+
+image::Image VolumeRenderer::render(const Camera& camera, FrameStats& stats,
+                                    const std::function<void(double)>& progress) const {
+  const int width = camera.width(), height = camera.height();
+  std::vector<std::string> channels = image::kRgbaChannels;
+  if (parameters_.depthChannel) channels.push_back("depth");
+  if (parameters_.sampleCountChannel) channels.push_back("samples");
+  image::Image img(width, height, channels);
+  const int depthChannel = img.findChannel("depth"), samplesChannel = img.findChannel("samples");
+  const int tilesX = (width + kTileSize - 1) / kTileSize, tilesY = (height + kTileSize - 1) / kTileSize;
+  const auto tileCount = static_cast<std::size_t>(tilesX) * static_cast<std::size_t>(tilesY);
+  std::vector<accel::TraversalStats> tileStats(tileCount);
+  std::vector<std::uint64_t> tileSamples(tileCount, 0), tileFailures(tileCount, 0);
+  std::atomic<std::size_t> done{0};
+  const Vec3d background = parameters_.background;
+
+  // One chunk per tile: a pixel's value depends only on its own ray, so the image is the same
+  // bits whichever thread renders which tile; counters are summed per tile in tile order.
+  parallelForChunks(tileCount, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t tile = begin; tile < end; ++tile) {
+      const int tx = static_cast<int>(tile % static_cast<std::size_t>(tilesX));
+      const int ty = static_cast<int>(tile / static_cast<std::size_t>(tilesX));
+      for (int y = ty * kTileSize; y < std::min(height, (ty + 1) * kTileSize); ++y)
+        for (int x = tx * kTileSize; x < std::min(width, (tx + 1) * kTileSize); ++x) {
+          const RayResult r = traceRay(camera.ray(x + 0.5, y + 0.5), tileStats[tile]);
+          const Vec3d c = r.color + (1.0 - r.alpha) * background;
+          img.at(x, y, 0) = static_cast<float>(c.x());
+          img.at(x, y, 1) = static_cast<float>(c.y());
+          img.at(x, y, 2) = static_cast<float>(c.z());
+          img.at(x, y, 3) = static_cast<float>(r.alpha);
+          if (depthChannel >= 0) img.at(x, y, depthChannel) = static_cast<float>(r.depth);
+          if (samplesChannel >= 0) img.at(x, y, samplesChannel) = static_cast<float>(r.samples);
+          tileSamples[tile] += r.samples;
+          tileFailures[tile] += r.newtonFailures;
+        }
+      const std::size_t finished = done.fetch_add(1) + 1;
+      if (progress) progress(static_cast<double>(finished) / static_cast<double>(tileCount));
+    }
+  });
+  for (std::size_t t = 0; t < tileCount; ++t) {
+    stats.traversal += tileStats[t];
+    stats.samples += tileSamples[t];
+    stats.newtonFailures += tileFailures[t];
+  }
+  return img;
+}
+
+}  // namespace vrf::render
