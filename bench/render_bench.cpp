@@ -1,0 +1,122 @@
+// Renderer benchmark: the standard scene (Taylor–Couette wavy-vortex model, default >= 1M cells,
+// 1024x1024, tensor method, orthographic side view), for both traversals. Reports per frame:
+// ms, ray–cell intervals/s per core, samples/s per core, BVH/topology build time, and bytes per
+// cell (mesh + prepared fields + traversal). Repeats each measurement and prints min and median.
+//
+//   build/release/bench/render_bench [--cells-r 32] [--cells-theta 512] [--cells-z 64]
+//                                    [--size 1024] [--reps 3] [--threads N] [--model tensor|eigen]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "vrf/accel/cell_traversal.h"
+#include "vrf/core/parallel.h"
+#include "vrf/gen/generator.h"
+#include "vrf/render/render_job.h"
+#include "vrf/render/volume_renderer.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+struct Summary {
+  double min = 0, median = 0;
+};
+
+Summary summarize(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return {v.front(), v[v.size() / 2]};
+}
+
+long peakRssBytes() {
+  FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return 0;
+  char line[256];
+  long kb = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::strncmp(line, "VmHWM:", 6) == 0) kb = std::strtol(line + 6, nullptr, 10);
+  std::fclose(f);
+  return kb * 1024;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int nr = 32, ntheta = 512, nz = 64, size = 1024, reps = 3, threads = 0;
+  std::string model = "tensor";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string key = argv[i];
+    const std::string value = argv[i + 1];
+    if (key == "--cells-r") nr = std::stoi(value);
+    else if (key == "--cells-theta") ntheta = std::stoi(value);
+    else if (key == "--cells-z") nz = std::stoi(value);
+    else if (key == "--size") size = std::stoi(value);
+    else if (key == "--reps") reps = std::stoi(value);
+    else if (key == "--threads") threads = std::stoi(value);
+    else if (key == "--model") model = value;
+    else {
+      std::fprintf(stderr, "render_bench: unknown option %s\n", key.c_str());
+      return 1;
+    }
+  }
+  vrf::ThreadLimit limit(threads);
+  const int cores = vrf::activeThreadCount();
+
+  auto start = Clock::now();
+  vrf::gen::GenerateOptions g;
+  g.flow = "wavy-vortex";
+  g.resolution = std::array<int, 3>{nr, ntheta, nz};
+  const vrf::mesh::HexMesh mesh = vrf::gen::generateMesh(g);
+  const double generateSeconds = seconds(start);
+
+  vrf::render::SceneDesc scene = vrf::render::parseScene(
+      R"({"input": "bench", "model": ")" + model + R"(", "camera": {"projection": "orthographic"}})", "bench");
+  scene.image.width = scene.image.height = size;
+  start = Clock::now();
+  const vrf::render::PreparedField field = vrf::render::prepareField(mesh, scene, "bench");
+  const double pipelineSeconds = seconds(start);
+  const vrf::render::RenderParameters parameters = vrf::render::resolveParameters(scene, field);
+  const vrf::render::Camera camera(vrf::render::resolveCamera(scene, mesh.bounds()), size, size);
+  const std::size_t fieldBytes = mesh.memoryBytes() + field.gradient.values.capacity() * sizeof(float);
+
+  std::printf("scene: wavy-vortex %dx%dx%d = %zu cells, %zu nodes, %dx%d pixels, model %s, %d thread(s)\n", nr,
+              ntheta, nz, mesh.cellCount(), mesh.nodeCount(), size, size, model.c_str(), cores);
+  std::printf("generate %.3f s, pipeline (gradient + calibration) %.3f s, mesh+fields %.1f B/cell\n",
+              generateSeconds, pipelineSeconds, double(fieldBytes) / double(mesh.cellCount()));
+  for (const auto kind : {vrf::accel::TraversalKind::FaceWalk, vrf::accel::TraversalKind::AllHits}) {
+    start = Clock::now();
+    const auto traversal = vrf::accel::makeCellTraversal(mesh, kind);
+    const double build = seconds(start);
+    const vrf::render::VolumeRenderer renderer(field, *traversal, parameters);
+    std::vector<double> frame, intervalRate, sampleRate;
+    vrf::render::FrameStats last;
+    for (int r = 0; r < reps; ++r) {
+      vrf::render::FrameStats stats;
+      start = Clock::now();
+      renderer.render(camera, stats);
+      const double s = seconds(start);
+      frame.push_back(s * 1e3);
+      intervalRate.push_back(double(stats.traversal.intervals) / (s * cores));
+      sampleRate.push_back(double(stats.samples) / (s * cores));
+      last = stats;
+    }
+    const Summary f = summarize(frame), iv = summarize(intervalRate), sm = summarize(sampleRate);
+    std::printf("%-10s build %.3f s, accel %.1f B/cell | ms/frame min %.1f median %.1f | intervals/s/core max %.3g "
+                "median %.3g | samples/s/core max %.3g median %.3g | %llu intervals, %llu samples, %llu fallbacks\n",
+                traversal->name(), build, double(traversal->memoryBytes()) / double(mesh.cellCount()), f.min, f.median,
+                1e3 * double(last.traversal.intervals) / (f.min * cores), iv.median,
+                1e3 * double(last.samples) / (f.min * cores), sm.median,
+                static_cast<unsigned long long>(last.traversal.intervals),
+                static_cast<unsigned long long>(last.samples),
+                static_cast<unsigned long long>(last.traversal.fallbacks));
+  }
+  std::printf("peak RSS %.1f MB (%.1f B/cell)\n", double(peakRssBytes()) / 1e6,
+              double(peakRssBytes()) / double(mesh.cellCount()));
+  return 0;
+}
