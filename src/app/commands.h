@@ -12,5 +12,7 @@ void registerInfoCommand(CLI::App& app);
 void registerGenerateCommand(CLI::App& app);
 void registerDeriveCommand(CLI::App& app);
 void registerRenderCommand(CLI::App& app);
+void registerCompareCommand(CLI::App& app);
+void registerCameraCommand(CLI::App& app);
 
 }  // namespace vrf::app
