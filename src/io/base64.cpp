@@ -67,8 +67,8 @@ void Base64Decoder::read(std::span<std::uint8_t> out) {
   std::size_t written = 0;
   while (written < out.size()) {
     if (pendingBegin_ == pendingEnd_ && !decodeQuad())
-      throw DecodeError("base64 data ends after " + std::to_string(written) + " of " +
-                        std::to_string(out.size()) + " expected bytes");
+      throw DecodeError("base64 data ends after " + std::to_string(written) + " of " + std::to_string(out.size()) +
+                        " expected bytes");
     while (pendingBegin_ < pendingEnd_ && written < out.size()) out[written++] = pending_[pendingBegin_++];
   }
 }

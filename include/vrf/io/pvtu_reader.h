@@ -1,5 +1,6 @@
 #pragma once
-/// \file Parallel VTK ".pvtu": an XML list of .vtu pieces (paths relative to the .pvtu).
+/// \file Parallel VTK ".pvtu": an XML list of .vtu pieces (paths relative to the .pvtu), and the
+/// merging of pieces that repeat the nodes on the faces they share.
 
 #include <filesystem>
 #include <string>
@@ -10,16 +11,23 @@
 
 namespace vrf::io {
 
-/// The piece files a .pvtu names, resolved against its directory, in file order.
-/// `bytes` is the .pvtu text, `path` its location (for resolution and messages).
+/// The piece files a .pvtu names (<Piece Source="..."/>), resolved against its directory, in
+/// file order. `bytes` is the .pvtu text, `path` its location (for resolution and messages).
+/// Throws InputError for malformed XML, a type other than PUnstructuredGrid, a Piece without
+/// Source, or no pieces at all.
 std::vector<std::filesystem::path> parsePvtuPieceList(std::string_view bytes, const std::filesystem::path& path);
 
-/// Reads every piece and merges them into one mesh. Nodes that pieces repeat on shared faces are
-/// merged: by the "GlobalNodeIds" point array when every piece has one, else by exact coordinates.
+/// Reads every piece (parseVtu) and merges them into one mesh with mergePieces. A piece file
+/// that cannot be read is an InputError naming the .pvtu and the piece; a malformed piece is
+/// reported under the piece's own path.
 mesh::HexMesh readPvtu(const std::filesystem::path& path);
 
-/// Merges pieces (in order) into one mesh, as readPvtu does. Point and cell arrays must agree in
-/// name and component count across pieces; `source` names the set in errors.
+/// Merges pieces (in order) into one mesh, as readPvtu does. Nodes of a piece that match a node
+/// of an earlier piece are merged: by "GlobalNodeIds" when every piece has them (the merged mesh
+/// keeps them), else by exact coordinates (-0 equal to +0). Nodes within one piece never merge.
+/// Output nodes are in order of first appearance and carry the first piece's point values; cells
+/// and cell arrays are concatenated. Point and cell arrays must agree in name and component
+/// count across pieces, else InputError; `source` names the set in errors.
 mesh::HexMesh mergePieces(std::vector<mesh::HexMesh> pieces, const std::string& source);
 
 }  // namespace vrf::io
