@@ -3,7 +3,8 @@
 #   core <- image                      (OpenEXR, libpng live here only)
 #   mesh <- field <- orientation       (GSL lives in orientation only)
 #   mesh <- accel                      (Embree lives here only)
-#   accel, orientation, field, image, io <- render <- app
+#   core, image <- parallel             (MPI lives in parallel/mpi_communicator.cpp only)
+#   accel, orientation, field, image, io, parallel <- render <- app
 # Each module's sources are every .cpp in src/<module>/.
 function(vrf_add_module name)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
@@ -35,8 +36,9 @@ vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG)
 vrf_add_module(field DEPS vrf::mesh)
 vrf_add_module(orientation DEPS vrf::field PRIVATE_DEPS GSL::gsl)
 vrf_add_module(accel DEPS vrf::mesh PRIVATE_DEPS embree)
-vrf_add_module(render DEPS vrf::accel vrf::orientation vrf::field vrf::image vrf::io vrf::gen
-               PRIVATE_DEPS nlohmann_json::nlohmann_json)
+vrf_add_module(parallel DEPS vrf::image vrf::core PRIVATE_DEPS MPI::MPI_CXX)  # only mpi_communicator.cpp includes MPI
+vrf_add_module(render DEPS vrf::accel vrf::orientation vrf::field vrf::image vrf::io vrf::gen vrf::parallel
+               PRIVATE_DEPS nlohmann_json::nlohmann_json pugixml::pugixml)
 
 # The app module holds the subcommands; the executable is a thin main().
 vrf_add_module(app DEPS vrf::render vrf::gen vrf::io vrf::orientation vrf::field vrf::image

@@ -23,6 +23,30 @@ foreach(source IN LISTS test_sources)
                        PROPERTIES ENVIRONMENT "VRF_TEST_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
 endforeach()
 
+add_executable(mpi_binary_swap ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_binary_swap_main.cpp)
+target_link_libraries(mpi_binary_swap PRIVATE vrf::parallel)
+# Open MPI refuses root and more ranks than cores, and pins np <= 2 to one core; other MPIs ignore these.
+set(vrf_mpi_test_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+    OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_hwloc_base_binding_policy=none)
+foreach(np 1 2 3 4 5 8)
+  add_test(NAME mpi_binary_swap_np${np}
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
+                   $<TARGET_FILE:mpi_binary_swap> ${MPIEXEC_POSTFLAGS})
+  set_tests_properties(mpi_binary_swap_np${np} PROPERTIES PROCESSORS ${np} TIMEOUT 60 LABELS mpi
+                       ENVIRONMENT "${vrf_mpi_test_env}")
+endforeach()
+# Fault injection: rank np-1 throws; every rank must end non-zero, the message printed once.
+foreach(np 1 3)
+  math(EXPR fail "${np} - 1")
+  add_test(NAME mpi_binary_swap_abort_np${np}
+           COMMAND ${CMAKE_COMMAND}
+             "-DCOMMAND=${MPIEXEC_EXECUTABLE};${MPIEXEC_NUMPROC_FLAG};${np};${MPIEXEC_PREFLAGS};$<TARGET_FILE:mpi_binary_swap>;${MPIEXEC_POSTFLAGS};--fail-rank;${fail}"
+             "-DMESSAGE=injected failure on rank ${fail}" -DTIMEOUT=30
+             -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/expect_mpi_abort.cmake)
+  set_tests_properties(mpi_binary_swap_abort_np${np} PROPERTIES PROCESSORS ${np} TIMEOUT 60
+                       LABELS mpi ENVIRONMENT "${vrf_mpi_test_env}")
+endforeach()
+
 if(VRF_FUZZ)
   file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*_fuzz.cpp)
   foreach(source IN LISTS fuzz_sources)

@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   vrf::app::registerGenerateCommand(app);
   vrf::app::registerDeriveCommand(app);
   vrf::app::registerRenderCommand(app);
+  vrf::app::registerCompareCommand(app);
+  vrf::app::registerCameraCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

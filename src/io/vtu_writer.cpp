@@ -38,7 +38,7 @@ class Spool {
     path_ = target.parent_path() / ("." + target.filename().string() + ".spool." +
                                     std::to_string(::getpid()) + "." + std::to_string(device() % 1000000u));
     file_ = std::fopen(path_.c_str(), "w+b");
-    if (file_ == nullptr) fail("cannot create spool file " + path_.string());
+    if (file_ == nullptr) fail("cannot create output file");
   }
   ~Spool() {
     if (file_ != nullptr) std::fclose(file_);
@@ -126,7 +126,7 @@ void encodeArray(EncodedArray& array, Spool& spool, const VtuWriteOptions& optio
   spool.write(header.data(), header.size() * sizeof(std::uint64_t));
 
   const std::size_t batchBlocks = options.compress ? kBlocksPerBatch : 1;
-  std::vector<std::byte> raw(static_cast<std::size_t>(blockBytes * batchBlocks));
+  std::vector<std::byte> raw(static_cast<std::size_t>(std::min<std::uint64_t>(blockBytes * batchBlocks, totalBytes)));
   std::vector<std::vector<Bytef>> packed(options.compress ? batchBlocks : 0);
   std::vector<uLongf> packedSize(batchBlocks, 0);
   for (std::uint64_t firstBlock = 0; firstBlock < blocks; firstBlock += batchBlocks) {
@@ -264,11 +264,8 @@ void writeVtu(const VtuGrid& grid, const std::filesystem::path& path, const VtuW
   std::vector<EncodedArray> arrays = geometryArrays(grid);
   for (const VtuArray& a : grid.pointData) arrays.push_back({a.name, a.components, a.type, a.tuples, a.fill, 0});
   for (const VtuArray& a : grid.cellData) arrays.push_back({a.name, a.components, a.type, a.tuples, a.fill, 0});
-  VtuWriteOptions effective = options;
-  effective.blockBytes = std::max<std::size_t>(options.blockBytes, 64);
-
   Spool spool(path);
-  for (EncodedArray& a : arrays) encodeArray(a, spool, effective, path);
+  for (EncodedArray& a : arrays) encodeArray(a, spool, options, path);
 
   AtomicOutputFile out(path);
   out.write(xmlHeader(grid, arrays, options.compress));

@@ -1,0 +1,65 @@
+#pragma once
+/// \file The MPI backend. This header does not include <mpi.h>: only mpi_communicator.cpp does
+/// (architecture invariant 6). MPI errors become vrf::InternalError; a failing rank calls abort(),
+/// which prints its message once and MPI_Aborts, so no other rank waits forever.
+
+#include <functional>
+#include <memory>
+
+#include "vrf/parallel/communicator.h"
+
+namespace vrf::parallel {
+
+/// RAII MPI_Init_thread / MPI_Finalize. Only the thread that created it calls MPI
+/// (MPI_THREAD_FUNNELED): TBB regions run between communication steps, never inside them.
+class MpiSession {
+ public:
+  /// Initialises MPI with at least MPI_THREAD_FUNNELED; InternalError when MPI is already
+  /// initialised or grants less.
+  MpiSession(int& argc, char**& argv);
+  /// Finalises MPI (unless abort() ended the process first).
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+
+  /// The thread level MPI granted (0 single, 1 funneled, 2 serialized, 3 multiple).
+  int providedThreadLevel() const { return provided_; }
+
+ private:
+  int provided_ = 0;
+};
+
+/// A communicator over a duplicate of MPI_COMM_WORLD (so vrf's tags never meet the caller's).
+class MpiCommunicator final : public Communicator {
+ public:
+  /// Duplicates MPI_COMM_WORLD; `session` must outlive the communicator.
+  explicit MpiCommunicator(const MpiSession& session);
+  ~MpiCommunicator() override;
+
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  void barrier() override;
+  void allreduce(std::span<double> values, ReduceOp op) override;
+  void allreduce(std::span<std::uint64_t> values, ReduceOp op) override;
+  /// Prints "vrf: rank R: message" to stderr and calls MPI_Abort(exitCode) on every rank.
+  [[noreturn]] void abort(std::string_view message, int exitCode = 2) override;
+
+ protected:
+  void sendBytes(int destination, int tag, std::span<const std::byte> data) override;
+  std::vector<std::byte> receiveBytes(int source, int tag) override;
+  std::vector<std::byte> exchangeBytes(int partner, int tag,
+                                       std::span<const std::byte> data) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+/// Runs body(communicator) inside an MPI session and returns its exit code. An exception that
+/// escapes `body` on any rank aborts all ranks (exit code 1 for InputError, 2 otherwise) through
+/// MpiCommunicator::abort(), with the message printed once by the failing rank.
+int runWithMpi(int& argc, char**& argv, const std::function<int(Communicator&)>& body);
+
+}  // namespace vrf::parallel

@@ -1,0 +1,158 @@
+#include "vrf/parallel/mpi_communicator.h"
+
+#include <mpi.h>
+
+#include <climits>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace vrf::parallel {
+namespace {
+
+/// Turns an MPI return code into InternalError naming the call.
+void check(int code, const char* call) {
+  if (code == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING] = {};
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  throw InternalError(std::string("MPI: ") + call + " failed: " + std::string(text, static_cast<std::size_t>(length)));
+}
+
+int messageLength(std::size_t bytes) {
+  if (bytes > static_cast<std::size_t>(INT_MAX))
+    throw InternalError("MPI: message of " + std::to_string(bytes) + " bytes exceeds INT_MAX");
+  return static_cast<int>(bytes);
+}
+
+MPI_Op mpiOp(ReduceOp op) {
+  switch (op) {
+    case ReduceOp::Sum: return MPI_SUM;
+    case ReduceOp::Min: return MPI_MIN;
+    case ReduceOp::Max: return MPI_MAX;
+  }
+  return MPI_SUM;
+}
+
+/// An empty span may have a null pointer, which some MPI builds reject even for count 0.
+const void* sendPointer(std::span<const std::byte> data) {
+  static const std::byte dummy{};
+  return data.empty() ? &dummy : data.data();
+}
+
+}  // namespace
+
+struct MpiCommunicator::Impl {
+  MPI_Comm comm = MPI_COMM_NULL;
+
+  /// Receives the message `status` describes (after a probe).
+  std::vector<std::byte> receiveProbed(int source, int tag, MPI_Status& status) const {
+    int count = 0;
+    check(MPI_Get_count(&status, MPI_BYTE, &count), "MPI_Get_count");
+    std::vector<std::byte> message(static_cast<std::size_t>(count));
+    std::byte dummy{};
+    check(MPI_Recv(message.empty() ? &dummy : message.data(), count, MPI_BYTE, source, tag, comm,
+                   MPI_STATUS_IGNORE),
+          "MPI_Recv");
+    return message;
+  }
+};
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  int initialized = 0;
+  check(MPI_Initialized(&initialized), "MPI_Initialized");
+  if (initialized) throw InternalError("MpiSession: MPI is already initialised");
+  check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided_), "MPI_Init_thread");
+  if (provided_ < MPI_THREAD_FUNNELED) {
+    MPI_Finalize();
+    throw InternalError("MpiSession: MPI grants thread level " + std::to_string(provided_) +
+                        ", vrf needs MPI_THREAD_FUNNELED");
+  }
+  // Errors come back as codes (turned into exceptions) instead of killing the job silently.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+}
+
+MpiSession::~MpiSession() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+MpiCommunicator::MpiCommunicator(const MpiSession& /*session*/) : impl_(std::make_unique<Impl>()) {
+  check(MPI_Comm_dup(MPI_COMM_WORLD, &impl_->comm), "MPI_Comm_dup");
+  check(MPI_Comm_set_errhandler(impl_->comm, MPI_ERRORS_RETURN), "MPI_Comm_set_errhandler");
+  check(MPI_Comm_rank(impl_->comm, &rank_), "MPI_Comm_rank");
+  check(MPI_Comm_size(impl_->comm, &size_), "MPI_Comm_size");
+}
+
+MpiCommunicator::~MpiCommunicator() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized && impl_->comm != MPI_COMM_NULL) MPI_Comm_free(&impl_->comm);
+}
+
+void MpiCommunicator::sendBytes(int destination, int tag, std::span<const std::byte> data) {
+  check(MPI_Send(sendPointer(data), messageLength(data.size()), MPI_BYTE, destination, tag,
+                 impl_->comm),
+        "MPI_Send");
+}
+
+std::vector<std::byte> MpiCommunicator::receiveBytes(int source, int tag) {
+  MPI_Status status;
+  check(MPI_Probe(source, tag, impl_->comm, &status), "MPI_Probe");
+  return impl_->receiveProbed(source, tag, status);
+}
+
+std::vector<std::byte> MpiCommunicator::exchangeBytes(int partner, int tag,
+                                                      std::span<const std::byte> data) {
+  // The send is posted first, so both partners can probe for the other's message.
+  MPI_Request request = MPI_REQUEST_NULL;
+  check(MPI_Isend(sendPointer(data), messageLength(data.size()), MPI_BYTE, partner, tag,
+                  impl_->comm, &request),
+        "MPI_Isend");
+  MPI_Status status;
+  check(MPI_Probe(partner, tag, impl_->comm, &status), "MPI_Probe");
+  std::vector<std::byte> received = impl_->receiveProbed(partner, tag, status);
+  check(MPI_Wait(&request, MPI_STATUS_IGNORE), "MPI_Wait");
+  return received;
+}
+
+void MpiCommunicator::barrier() { check(MPI_Barrier(impl_->comm), "MPI_Barrier"); }
+
+void MpiCommunicator::allreduce(std::span<double> values, ReduceOp op) {
+  if (values.empty()) return;
+  check(MPI_Allreduce(MPI_IN_PLACE, values.data(), messageLength(values.size()), MPI_DOUBLE,
+                      mpiOp(op), impl_->comm),
+        "MPI_Allreduce");
+}
+
+void MpiCommunicator::allreduce(std::span<std::uint64_t> values, ReduceOp op) {
+  if (values.empty()) return;
+  check(MPI_Allreduce(MPI_IN_PLACE, values.data(), messageLength(values.size()), MPI_UINT64_T,
+                      mpiOp(op), impl_->comm),
+        "MPI_Allreduce");
+}
+
+void MpiCommunicator::abort(std::string_view message, int exitCode) {
+  std::fprintf(stderr, "vrf: rank %d: %.*s\n", rank_, static_cast<int>(message.size()),
+               message.data());
+  std::fflush(stderr);
+  MPI_Abort(impl_->comm, exitCode);
+  std::_Exit(exitCode);  // MPI_Abort does not return; this keeps [[noreturn]] honest
+}
+
+int runWithMpi(int& argc, char**& argv, const std::function<int(Communicator&)>& body) {
+  MpiSession session(argc, argv);
+  MpiCommunicator communicator(session);
+  try {
+    return body(communicator);
+  } catch (const InputError& e) {
+    communicator.abort(e.what(), 1);
+  } catch (const std::exception& e) {
+    communicator.abort(e.what(), 2);
+  } catch (...) {
+    communicator.abort("unknown error", 2);
+  }
+}
+
+}  // namespace vrf::parallel
