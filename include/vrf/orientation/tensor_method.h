@@ -1,0 +1,42 @@
+#pragma once
+/// \file Tensor method (Barth & Burns 2007; vrf-model.md §1): flake normal
+/// n = 2 D u^ - 2 (u^.D u^) u^ = 2 (I - u^u^T) D u^, |n| = shear rate across the streamline,
+/// with the degenerate-case handling of §1.2: ISO where |u| <= eps_u U_ref, otherwise
+/// ORIENTED(n/|n|, c) with confidence c = |n|^2 / (|n|^2 + s0^2).
+
+#include "vrf/core/types.h"
+#include "vrf/orientation/orientation_state.h"
+
+namespace vrf::orientation {
+
+/// Parameters of the tensor method (scales are in the data's units).
+struct TensorParams {
+  double epsU = 1e-8;  ///< ISO where |u| <= epsU * uRef.
+  double uRef = 1.0;   ///< Velocity scale (default in the pipeline: max |u| over the data).
+  double s0 = 0.0;     ///< Alignment shear rate (default in the pipeline: 1e-3 max |n| over the data); 0 = raw formula.
+};
+
+/// Default s0 as a fraction of max |n| over the data (§1.2).
+inline constexpr double kDefaultS0Fraction = 1e-3;
+
+/// The raw (unnormalised) tensor-method normal; zero for u = 0.
+inline Vec3d tensorNormal(const Mat3d& j, const Vec3d& u) {
+  const double speed = u.norm();
+  if (!(speed > 0.0)) return Vec3d::Zero();
+  const Vec3d uh = u / speed;
+  // 2 D u^ = J u^ + J^T u^ without forming D.
+  const Vec3d twoDu = j * uh + j.transpose() * uh;
+  return twoDu - uh.dot(twoDu) * uh;
+}
+
+/// Orientation state of the tensor method at a point with gradient `j` and velocity `u`.
+inline OrientationState tensorState(const Mat3d& j, const Vec3d& u, const TensorParams& p) {
+  if (!(u.norm() > p.epsU * p.uRef)) return OrientationState::iso();
+  const Vec3d n = tensorNormal(j, u);
+  const double n2 = n.squaredNorm();
+  if (!(n2 > 0.0)) return OrientationState::iso();
+  const double c = n2 / (n2 + p.s0 * p.s0);
+  return OrientationState::oriented(n / std::sqrt(n2), c, FlakeCase::Case1);
+}
+
+}  // namespace vrf::orientation
