@@ -36,6 +36,8 @@ vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG)
 vrf_add_module(field DEPS vrf::mesh)
 vrf_add_module(orientation DEPS vrf::field PRIVATE_DEPS GSL::gsl)
 vrf_add_module(accel DEPS vrf::mesh PRIVATE_DEPS embree)
+# The watertight edge functions rely on exact, uncontracted arithmetic (no FMA contraction).
+target_compile_options(vrf_accel PRIVATE -ffp-contract=off)
 vrf_add_module(parallel DEPS vrf::image vrf::core PRIVATE_DEPS MPI::MPI_CXX)  # only mpi_communicator.cpp includes MPI
 vrf_add_module(render DEPS vrf::accel vrf::orientation vrf::field vrf::image vrf::io vrf::gen vrf::parallel
                PRIVATE_DEPS nlohmann_json::nlohmann_json pugixml::pugixml)

@@ -1,0 +1,272 @@
+#pragma once
+/// \file Watertight ray / hex-cell intersection: the geometric kernel every traversal shares.
+///
+/// Faces. A hex has six faces, numbered as VTK's vtkHexahedron does (kHexFaces below): 0 = x-, 1 =
+/// x+, 2 = y-, 3 = y+, 4 = z-, 5 = z+ in parametric terms, each listed counter-clockwise seen from
+/// outside the cell. A face is in general a non-planar bilinear quad, so it is split into two
+/// triangles along the diagonal through its node with the lowest key (the global node id when the
+/// mesh has globalNodeIds, else the node index). The key does not depend on which cell looks at
+/// the face, so the two cells sharing a face split it identically, and the union of all cells is a
+/// closed polyhedral complex with no gaps or overlaps.
+///
+/// Triangles. A ray is tested against a triangle with the Woop-Benthin-Wald watertight scheme: the
+/// ray is sheared to the +z axis once (ShearedRay), every vertex is sheared on its own
+/// (shearVertex), and the three 2D edge functions decide inside/outside. Each edge function is a
+/// function of its two endpoints only, exactly antisymmetric under swapping them, and has an exact
+/// sign (a floating-point filter with an error-free fallback). So of two triangles sharing an edge
+/// the ray hits at least one, and a point strictly on one side of the edge is in exactly one: no
+/// ray falls through a crack nor is counted twice, through edges and vertices included. The
+/// vertices of every triangle are put in key order before the test, so both cells sharing a
+/// triangle compute a bitwise identical t; the orientation (entering/exiting this cell) comes from
+/// the sign of the determinant and the parity of that reordering.
+///
+/// The code relies on IEEE double arithmetic without FMA contraction (ISO C++ mode; GCC's default
+/// for -std=c++20 is -ffp-contract=off). Do not build this module with -ffast-math.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "vrf/accel/ray.h"
+#include "vrf/core/types.h"
+#include "vrf/mesh/hex_mesh.h"
+
+namespace vrf::accel {
+
+/// Local node indices of the six faces of a VTK_HEXAHEDRON, counter-clockwise seen from outside.
+inline constexpr std::array<std::array<std::uint8_t, 4>, 6> kHexFaces{{
+    {0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 3, 2, 1}, {4, 5, 6, 7}}};
+
+/// A ray prepared for watertight tests: the dominant axis kz and the shear that maps the direction
+/// to +z (Woop, Benthin, Wald 2013). kx/ky are swapped for negative dz to keep the winding.
+struct ShearedRay {
+  Vec3d origin;
+  int kx = 0, ky = 1, kz = 2;
+  double sx = 0.0, sy = 0.0, sz = 1.0;
+
+  /// Prepares `ray` (its direction must be non-zero).
+  explicit ShearedRay(const Ray& ray);
+};
+
+/// A vertex in the sheared frame of a ray: (x, y) is its offset from the ray in the projection
+/// plane and z its ray parameter as if it lay on the ray.
+struct ShearedVertex {
+  double x = 0.0, y = 0.0, z = 0.0;
+};
+
+/// Shears one node position. A pure function of (ray, node): every triangle sees the same value.
+inline ShearedVertex shearVertex(const ShearedRay& ray, const Vec3f& p) {
+  const double ax = static_cast<double>(p[ray.kx]) - ray.origin[ray.kx];
+  const double ay = static_cast<double>(p[ray.ky]) - ray.origin[ray.ky];
+  const double az = static_cast<double>(p[ray.kz]) - ray.origin[ray.kz];
+  return {ax - ray.sx * az, ay - ray.sy * az, ray.sz * az};
+}
+
+/// Exact-sign value of q.x*p.y - q.y*p.x for the rare near-zero case (error-free products),
+/// with exact zeros resolved by symbolic perturbation (see edgeFunction).
+double exactEdgeFunction(const ShearedVertex& p, const ShearedVertex& q);
+
+/// The 2D edge function of edge p->q at the ray (the origin of the projection plane):
+/// q.x*p.y - q.y*p.x. Exactly antisymmetric (edgeFunction(q,p) == -edgeFunction(p,q)), with the
+/// exact sign, and never zero for p != q: outside a band of a few ulps around zero the plain
+/// evaluation is trusted; inside it an error-free evaluation decides, and an exact zero (the ray
+/// passes exactly through the edge's line, common for rays aimed at vertices) takes the sign of a
+/// symbolic perturbation of the ray by (eps, eps^2) in the projection plane, returned as a tiny
+/// value of that sign. The perturbation is a real (infinitesimal) move of the ray, so every
+/// predicate stays consistent and a ray through an edge or vertex behaves like a generic ray.
+inline double edgeFunction(const ShearedVertex& p, const ShearedVertex& q) {
+  const double a = q.x * p.y;
+  const double b = q.y * p.x;
+  const double e = a - b;
+  // |fl(a - b) - (q.x p.y - q.y p.x)| <= 2u(|a| + |b|) with u = 2^-53; 1e-15 leaves margin.
+  if (std::abs(e) > 1e-15 * (std::abs(a) + std::abs(b))) return e;
+  return exactEdgeFunction(p, q);
+}
+
+/// A triangle of a cell face as local node indices in key order, plus whether that order is an
+/// odd permutation of the face's outward order.
+struct SortedTriangle {
+  std::uint8_t a = 0, b = 0, c = 0;
+  bool odd = false;
+};
+
+/// Rank of local node `node` in a rank code.
+inline unsigned nodeRank(std::uint32_t rankCode, unsigned node) { return (rankCode >> (3u * node)) & 7u; }
+
+/// Triangle `which` (0 or 1) of face `face` of a cell with the given rank code. The face is split
+/// along the diagonal through its lowest-ranked node n0: triangles (n0, n1, n2) and (n0, n2, n3) in
+/// the face's outward cyclic order starting at n0.
+inline SortedTriangle faceTriangle(std::uint32_t rankCode, unsigned face, unsigned which) {
+  const auto& q = kHexFaces[face];
+  unsigned c0 = 0;
+  for (unsigned i = 1; i < 4; ++i) {
+    if (nodeRank(rankCode, q[i]) < nodeRank(rankCode, q[c0])) c0 = i;
+  }
+  std::uint8_t v[3] = {q[c0], q[(c0 + 1u + which) & 3u], q[(c0 + 2u + which) & 3u]};
+  // Three-element sort by rank, counting swaps for the parity.
+  bool odd = false;
+  auto order = [&](int i, int j) {
+    if (nodeRank(rankCode, v[i]) > nodeRank(rankCode, v[j])) {
+      std::swap(v[i], v[j]);
+      odd = !odd;
+    }
+  };
+  order(0, 1);
+  order(1, 2);
+  order(0, 1);
+  return {v[0], v[1], v[2], odd};
+}
+
+/// Read-only view of a mesh plus the per-cell data the intersection kernel needs: for each cell
+/// its 12 face triangles (face * 2 + which) as local node indices in key order plus parity,
+/// 10 bits each, precomputed from the node keys (16 bytes per cell). The mesh must outlive this
+/// object and must not change.
+class CellGeometry {
+ public:
+  /// Computes the triangle codes in parallel. Throws InputError if the mesh has no cells.
+  explicit CellGeometry(const mesh::HexMesh& mesh);
+
+  /// The mesh this view reads.
+  const mesh::HexMesh& mesh() const { return *mesh_; }
+  /// Number of cells.
+  std::size_t cellCount() const { return mesh_->cells.size(); }
+  /// Node coordinates.
+  const Vec3f& point(mesh::NodeId node) const { return mesh_->points[node]; }
+  /// Connectivity of a cell.
+  const mesh::Hex& cell(mesh::CellId cell) const { return mesh_->cells[cell]; }
+  /// Triangle `which` of face `face` of `cell`: the same as faceTriangle() on the cell's ranks.
+  SortedTriangle triangle(mesh::CellId cell, unsigned face, unsigned which) const {
+    const unsigned index = face * 2u + which;
+    const std::uint64_t word = triangleCodes_[cell][index / 6u];
+    const auto bits = static_cast<unsigned>(word >> (10u * (index % 6u)));
+    return {static_cast<std::uint8_t>(bits & 7u), static_cast<std::uint8_t>((bits >> 3) & 7u),
+            static_cast<std::uint8_t>((bits >> 6) & 7u), ((bits >> 9) & 1u) != 0};
+  }
+  /// Bounds of all nodes.
+  const Bounds3f& bounds() const { return bounds_; }
+  /// Longest side of the bounds: the length scale of tolerances.
+  double extent() const { return extent_; }
+  /// Tolerance on t for "the same point" along a ray near parameter t (rounding scale, ~1e-10 rel).
+  double tieTolerance(double t) const { return 1e-10 * (extent_ + std::abs(t)); }
+  /// Bytes of the data this object adds to the mesh.
+  std::size_t memoryBytes() const { return triangleCodes_.size() * sizeof(triangleCodes_[0]); }
+
+ private:
+  const mesh::HexMesh* mesh_;
+  std::vector<std::array<std::uint64_t, 2>> triangleCodes_;
+  Bounds3f bounds_;
+  double extent_ = 0.0;
+};
+
+/// Watertight ray-triangle test on vertices A, B, C in key order. On a hit sets t (the ray
+/// parameter) and `exiting` (the ray leaves the cell whose outward order has parity `odd`).
+/// A ray lying in the triangle's plane never hits it.
+inline bool intersectSortedTriangle(const ShearedVertex& A, const ShearedVertex& B,
+                                    const ShearedVertex& C, bool odd, double& t, bool& exiting) {
+  const double u = edgeFunction(B, C);
+  const double v = edgeFunction(C, A);
+  if ((u < 0.0 && v > 0.0) || (u > 0.0 && v < 0.0)) return false;
+  const double w = edgeFunction(A, B);
+  if ((u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0)) return false;
+  const double det = u + v + w;
+  if (det == 0.0) return false;
+  t = (u * A.z + v * B.z + w * C.z) / det;
+  // For an outward counter-clockwise triangle the determinant is negative when the ray leaves.
+  exiting = (det < 0.0) != odd;
+  return true;
+}
+
+/// One ray-triangle hit on a cell's boundary.
+struct FaceHit {
+  double t = 0.0;
+  std::uint8_t face = 0;    ///< Face 0..5 of the cell.
+  std::uint8_t which = 0;   ///< Triangle 0 or 1 of that face.
+  bool exiting = false;     ///< True where the ray leaves the cell.
+};
+
+/// Most hits a cell can produce (12 triangles).
+inline constexpr int kMaxCellHits = 12;
+/// Most intervals one cell can produce along one ray (a folded cell is entered up to 6 times).
+inline constexpr int kMaxCellIntervals = 6;
+
+/// Intersects the ray with the 12 triangles of `cell`; writes the hits in face order to `hits`
+/// and returns their number.
+inline int intersectCell(const CellGeometry& geometry, mesh::CellId cell, const ShearedRay& ray,
+                         FaceHit* hits) {
+  const mesh::Hex& nodes = geometry.cell(cell);
+  ShearedVertex v[8];
+  for (unsigned i = 0; i < 8; ++i) v[i] = shearVertex(ray, geometry.point(nodes[i]));
+  int count = 0;
+  for (unsigned face = 0; face < 6; ++face) {
+    for (unsigned which = 0; which < 2; ++which) {
+      const SortedTriangle tri = geometry.triangle(cell, face, which);
+      FaceHit& hit = hits[count];
+      if (intersectSortedTriangle(v[tri.a], v[tri.b], v[tri.c], tri.odd, hit.t, hit.exiting)) {
+        hit.face = static_cast<std::uint8_t>(face);
+        hit.which = static_cast<std::uint8_t>(which);
+        ++count;
+      }
+    }
+  }
+  return count;
+}
+
+/// Turns one cell's hits into its intervals along the whole line, sorted by t. Hits within
+/// `tolerance` of each other are one event (a ray through an edge or vertex of the cell, where
+/// rounding leaves the order of the crossings unknown): across such a cluster only the net count
+/// of entries minus exits matters, since the crossings alternate along the (perturbed) ray and the
+/// stretches between them have zero length. An interval opens when the depth goes 0 -> 1 and
+/// closes when it returns to 0; zero-length ones are dropped. Sorts `hits`; returns the count.
+inline int pairCellHits(FaceHit* hits, int count, mesh::CellId cell, double tolerance,
+                        CellInterval* out) {
+  for (int i = 1; i < count; ++i) {  // insertion sort: at most 12 hits, usually 2
+    const FaceHit h = hits[i];
+    int j = i - 1;
+    while (j >= 0 && hits[j].t > h.t) {
+      hits[j + 1] = hits[j];
+      --j;
+    }
+    hits[j + 1] = h;
+  }
+  int intervals = 0;
+  int depth = 0;
+  for (int i = 0; i < count;) {
+    int end = i + 1;
+    while (end < count && hits[end].t - hits[end - 1].t <= tolerance) ++end;
+    int net = 0;
+    int firstIn = -1, lastOut = -1;
+    for (int k = i; k < end; ++k) {
+      if (hits[k].exiting) {
+        --net;
+        lastOut = k;
+      } else {
+        ++net;
+        if (firstIn < 0) firstIn = k;
+      }
+    }
+    const int next = std::clamp(depth + net, 0, 1);
+    if (depth == 0 && next == 1) {
+      out[intervals].tIn = hits[firstIn].t;
+      out[intervals].entryFace = hits[firstIn].face;
+    } else if (depth == 1 && next == 0) {
+      if (hits[lastOut].t > out[intervals].tIn) {
+        out[intervals].tOut = hits[lastOut].t;
+        out[intervals].exitFace = hits[lastOut].face;
+        out[intervals].cell = cell;
+        ++intervals;
+      }
+    }
+    depth = next;
+    i = end;
+  }
+  return intervals;
+}
+
+/// Intersects `ray` with the padded-free bounds [lower, upper] (slab test in double) and clips
+/// [t0, t1] to it; returns false if the clipped range is empty.
+bool clipToBounds(const Ray& ray, const Vec3d& lower, const Vec3d& upper, double& t0, double& t1);
+
+}  // namespace vrf::accel

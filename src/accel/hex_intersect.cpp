@@ -1,0 +1,107 @@
+#include "vrf/accel/hex_intersect.h"
+
+#include <cmath>
+#include <limits>
+
+#include "vrf/core/error.h"
+#include "vrf/core/parallel.h"
+
+namespace vrf::accel {
+namespace {
+
+/// Rank code of one cell: rank[i] = number of local nodes with a smaller key (ties, which only a
+/// degenerate cell has, broken by local index so the ranks stay a permutation).
+std::uint32_t cellRankCode(const mesh::HexMesh& mesh, mesh::CellId cell) {
+  const mesh::Hex& nodes = mesh.cells[cell];
+  const bool global = mesh.globalNodeIds.size() == mesh.points.size();
+  std::int64_t key[8];
+  for (unsigned i = 0; i < 8; ++i) {
+    key[i] = global ? mesh.globalNodeIds[nodes[i]] : static_cast<std::int64_t>(nodes[i]);
+  }
+  std::uint32_t code = 0;
+  for (unsigned i = 0; i < 8; ++i) {
+    std::uint32_t rank = 0;
+    for (unsigned j = 0; j < 8; ++j) {
+      if (key[j] < key[i] || (key[j] == key[i] && j < i)) ++rank;
+    }
+    code |= rank << (3u * i);
+  }
+  return code;
+}
+
+}  // namespace
+
+CellGeometry::CellGeometry(const mesh::HexMesh& mesh) : mesh_(&mesh) {
+  if (mesh.cells.empty()) throwInputError("mesh", "", "no cells to trace rays through");
+  triangleCodes_ = std::vector<std::array<std::uint64_t, 2>>(mesh.cells.size());
+  parallelForChunks(mesh.cells.size(), 1u << 14, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      const std::uint32_t ranks = cellRankCode(mesh, static_cast<mesh::CellId>(c));
+      std::array<std::uint64_t, 2> code{0, 0};
+      for (unsigned index = 0; index < 12; ++index) {
+        const SortedTriangle t = faceTriangle(ranks, index / 2u, index % 2u);
+        const std::uint64_t bits = t.a | (t.b << 3u) | (t.c << 6u) | (t.odd ? 1u << 9u : 0u);
+        code[index / 6u] |= bits << (10u * (index % 6u));
+      }
+      triangleCodes_[c] = code;
+    }
+  });
+  bounds_ = mesh.bounds();
+  const Vec3f size = bounds_.upper - bounds_.lower;
+  extent_ = static_cast<double>(size.maxCoeff());
+  if (!(extent_ > 0.0) || !std::isfinite(extent_)) {
+    throwInputError("mesh", "bounds", "mesh has zero or non-finite extent");
+  }
+}
+
+ShearedRay::ShearedRay(const Ray& ray) : origin(ray.origin) {
+  const Vec3d& d = ray.direction;
+  kz = 0;
+  if (std::abs(d[1]) > std::abs(d[kz])) kz = 1;
+  if (std::abs(d[2]) > std::abs(d[kz])) kz = 2;
+  kx = (kz + 1) % 3;
+  ky = (kx + 1) % 3;
+  if (d[kz] < 0.0) std::swap(kx, ky);  // keeps the winding of triangles in the projection
+  sx = d[kx] / d[kz];
+  sy = d[ky] / d[kz];
+  sz = 1.0 / d[kz];
+}
+
+double exactEdgeFunction(const ShearedVertex& p, const ShearedVertex& q) {
+  // a*b - c*d with both products split into value + exact rounding error. In this branch the
+  // products agree to a few ulps, so a - b is exact (Sterbenz) and the sign of the sum is right.
+  // Every operation is sign-symmetric, so swapping p and q negates the result exactly.
+  const double a = q.x * p.y;
+  const double ea = std::fma(q.x, p.y, -a);
+  const double b = q.y * p.x;
+  const double eb = std::fma(q.y, p.x, -b);
+  const double e = (a - b) + (ea - eb);
+  if (e != 0.0) return e;
+  // Origin moved to (eps, eps^2): E + eps (q.y - p.y) + eps^2 (p.x - q.x). A floating-point
+  // difference has the exact sign of the true one, so the first non-zero term decides.
+  // The magnitude is tiny but far from the denormals FTZ/DAZ would flush.
+  constexpr double kTiny = 1e-200;
+  if (q.y != p.y) return q.y > p.y ? kTiny : -kTiny;
+  if (p.x != q.x) return p.x > q.x ? kTiny : -kTiny;
+  return 0.0;  // p == q: a degenerate edge
+}
+
+bool clipToBounds(const Ray& ray, const Vec3d& lower, const Vec3d& upper, double& t0, double& t1) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const double d = ray.direction[axis];
+    const double o = ray.origin[axis];
+    if (d == 0.0) {
+      if (o < lower[axis] || o > upper[axis]) return false;
+      continue;
+    }
+    const double inv = 1.0 / d;
+    double tNear = (lower[axis] - o) * inv;
+    double tFar = (upper[axis] - o) * inv;
+    if (tNear > tFar) std::swap(tNear, tFar);
+    t0 = std::max(t0, tNear);
+    t1 = std::min(t1, tFar);
+  }
+  return t0 <= t1;
+}
+
+}  // namespace vrf::accel

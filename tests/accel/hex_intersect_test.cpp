@@ -1,0 +1,123 @@
+#include "vrf/accel/hex_intersect.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace vrf::accel {
+namespace {
+
+/// Two unit cubes side by side in x (sharing the face x = 1), node ids given by `ids`.
+mesh::HexMesh twoCubes(const std::array<mesh::NodeId, 12>& ids) {
+  mesh::HexMesh m;
+  m.points.resize(12);
+  auto put = [&](int i, int j, int k) {
+    const mesh::NodeId id = ids[i + 3 * (j + 2 * k)];
+    m.points[id] = Vec3f(static_cast<float>(i), static_cast<float>(j), static_cast<float>(k));
+    return id;
+  };
+  for (int c = 0; c < 2; ++c) {
+    mesh::Hex h{};
+    for (int n = 0; n < 8; ++n) {
+      const auto& o = mesh::kHexCorner[n];
+      h[n] = put(c + o[0], o[1], o[2]);
+    }
+    m.cells.push_back(h);
+  }
+  return m;
+}
+
+Ray makeRay(const Vec3d& origin, const Vec3d& target) {
+  Ray r;
+  r.origin = origin;
+  r.direction = (target - origin).normalized();
+  return r;
+}
+
+TEST(HexIntersect, EdgeFunctionIsExactlyAntisymmetric) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 10000; ++i) {
+    ShearedVertex p{u(rng), u(rng), 0.0};
+    ShearedVertex q{u(rng), u(rng), 0.0};
+    if (i % 3 == 0) q = {p.x * 3.0, p.y * 3.0, 0.0};  // collinear with the ray: the exact path
+    EXPECT_EQ(edgeFunction(p, q), -edgeFunction(q, p));
+  }
+  // Exactly collinear points (the ray through the edge's line) take the sign of the symbolic
+  // perturbation, eps * (q.y - p.y) here, as a tiny value; nearly collinear ones the exact sign.
+  const double onLine = edgeFunction({0.5, 0.25, 0}, {1.0, 0.5, 0});
+  EXPECT_GT(onLine, 0.0);
+  EXPECT_LT(onLine, 1e-100);
+  EXPECT_EQ(edgeFunction({1.0, 0.5, 0}, {0.5, 0.25, 0}), -onLine);
+  EXPECT_LT(edgeFunction({0.0, 0.25, 0}, {0.0, -0.5, 0}), 0.0);  // through the origin, along y
+  EXPECT_GT(edgeFunction({0.5, std::nextafter(0.25, 1.0), 0}, {1.0, 0.5, 0}), 0.0);
+  EXPECT_LT(edgeFunction({0.5, std::nextafter(0.25, 0.0), 0}, {1.0, 0.5, 0}), 0.0);
+}
+
+TEST(HexIntersect, RayThroughCubeEntersBottomLeavesTop) {
+  const mesh::HexMesh m = twoCubes({0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+  const CellGeometry g(m);
+  const ShearedRay r(makeRay({0.3, 0.4, -2.0}, {0.3, 0.4, 5.0}));
+  FaceHit hits[kMaxCellHits];
+  const int n = intersectCell(g, 0, r, hits);
+  ASSERT_EQ(n, 2);
+  CellInterval out[kMaxCellIntervals];
+  ASSERT_EQ(pairCellHits(hits, n, 0, 1e-10, out), 1);
+  EXPECT_DOUBLE_EQ(out[0].tIn, 2.0);
+  EXPECT_DOUBLE_EQ(out[0].tOut, 3.0);
+  EXPECT_EQ(out[0].entryFace, 4);
+  EXPECT_EQ(out[0].exitFace, 5);
+  // The same ray backwards enters by the top.
+  const ShearedRay back(makeRay({0.3, 0.4, 5.0}, {0.3, 0.4, -2.0}));
+  const int nb = intersectCell(g, 0, back, hits);
+  ASSERT_EQ(pairCellHits(hits, nb, 0, 1e-10, out), 1);
+  EXPECT_EQ(out[0].entryFace, 5);
+  EXPECT_DOUBLE_EQ(out[0].length(), 1.0);
+}
+
+TEST(HexIntersect, SplitDiagonalGoesThroughLowestKey) {
+  // Number the shared face's nodes so that its lowest id is the node at (1, 1, 0).
+  const mesh::HexMesh m = twoCubes({5, 6, 7, 8, 0, 9, 10, 11, 1, 2, 3, 4});
+  const CellGeometry g(m);
+  // Face 1 (x+) of cell 0 is nodes 1,2,6,5 = (1,0,0),(1,1,0),(1,1,1),(1,0,1); lowest key is
+  // local node 2 at (1,1,0), so both triangles contain local nodes 2 and 5 (the diagonal).
+  for (unsigned which = 0; which < 2; ++which) {
+    const SortedTriangle t = g.triangle(0, 1, which);
+    EXPECT_EQ(t.a, 2);  // key order: the lowest first
+    EXPECT_TRUE(t.b == 5 || t.c == 5);
+  }
+}
+
+TEST(HexIntersect, SharedFaceGivesBitwiseEqualExitAndEntry) {
+  const mesh::HexMesh m = twoCubes({11, 3, 7, 1, 9, 0, 5, 10, 2, 8, 4, 6});
+  const CellGeometry g(m);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0;
+  for (int i = 0; i < 2000; ++i) {
+    // Aim at the shared face, half the time exactly at its diagonal or an edge of it.
+    Vec3d target(1.0, u(rng), u(rng));
+    if (i % 4 == 1) target.z() = target.y();
+    if (i % 4 == 2) target.z() = 1.0 - target.y();
+    if (i % 4 == 3) target.y() = 0.0;
+    const Vec3d origin(-1.0 - u(rng), 3.0 * u(rng) - 1.0, 3.0 * u(rng) - 1.0);
+    const ShearedRay r(makeRay(origin, target));
+    FaceHit h0[kMaxCellHits], h1[kMaxCellHits];
+    CellInterval i0[kMaxCellIntervals], i1[kMaxCellIntervals];
+    const int n0 = pairCellHits(h0, intersectCell(g, 0, r, h0), 0, 1e-10, i0);
+    const int n1 = pairCellHits(h1, intersectCell(g, 1, r, h1), 1, 1e-10, i1);
+    if (n0 == 0 || n1 == 0) continue;  // grazing the cubes elsewhere
+    ASSERT_EQ(n0, 1);
+    ASSERT_EQ(n1, 1);
+    // Through the shared face (not one of its outer edges, where cell 1 may be entered by
+    // another face at a rounding-different t): the exit of 0 is bitwise the entry of 1.
+    if (i0[0].exitFace == 1 && i1[0].entryFace == 0) {
+      EXPECT_EQ(i0[0].tOut, i1[0].tIn) << "ray " << i;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+}  // namespace
+}  // namespace vrf::accel
