@@ -238,26 +238,31 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
     return after < p.earlyTermination;
   };
 
+  // Sample k covers [t_k - ds/2, t_k + ds/2], except that the first and the last sample of a
+  // stretch of the ray inside the mesh extend to the stretch's ends: the segments partition every
+  // stretch exactly. A sample is composited once the next one exists or its stretch has ended
+  // (the "pending" sample), because only then is its upper end known.
   CellData cell;
+  bool sampleInStretch = false;
+  const auto resolvePending = [&](double upper) {
+    pending = false;
+    if (!composite(pendingOptics, pendingT, pendingLower, upper)) stopped = true;
+    return !stopped;
+  };
   auto sink = accel::makeSink([&](const accel::CellInterval& interval) {
-    const double scale = std::max({1.0, std::abs(interval.tIn), std::abs(lastOut)});
-    const bool contiguous = std::abs(interval.tIn - lastOut) <= kContiguityTolerance * scale;
-    if (pending) {
-      if (!contiguous) {
-        pending = false;
-        if (!composite(pendingOptics, pendingT, pendingLower, lastOut)) return stopped = true, false;
-      } else if (interval.tOut >= pendingT + 0.5 * ds) {
-        pending = false;
-        if (!composite(pendingOptics, pendingT, pendingLower, pendingT + 0.5 * ds)) return stopped = true, false;
-      }
+    const double scale = std::max(1.0, std::abs(interval.tIn));
+    const bool contiguous = std::isfinite(lastOut) && std::abs(interval.tIn - lastOut) <= kContiguityTolerance * scale;
+    if (!contiguous) {
+      if (pending && !resolvePending(lastOut)) return false;
+      stretchStart = interval.tIn;
+      sampleInStretch = false;
     }
-    if (!contiguous) stretchStart = interval.tIn;
     lastOut = interval.tOut;
 
     // First lattice point at or after tIn.
     double k = std::ceil(interval.tIn / ds - 0.5);
     while ((k + 0.5) * ds < interval.tIn) k += 1.0;
-    while (k > 0 && (k - 0.5) * ds >= interval.tIn) k -= 1.0;
+    while ((k - 0.5) * ds >= interval.tIn) k -= 1.0;
     if ((k + 0.5) * ds >= interval.tOut) return true;  // no sample in this cell
 
     const mesh::Hex& hex = mesh.cells[interval.cell];
@@ -290,15 +295,12 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
         o = shade(orientation::sampleFromGradients(field_.orientation, cell.j, cell.u, w));
       }
       ++result.samples;
-      const double lower = std::max(t - 0.5 * ds, stretchStart);
-      if (t + 0.5 * ds <= interval.tOut) {
-        if (!composite(o, t, lower, t + 0.5 * ds)) return stopped = true, false;
-      } else {
-        pending = true;
-        pendingT = t;
-        pendingLower = lower;
-        pendingOptics = o;
-      }
+      if (pending && !resolvePending(t - 0.5 * ds)) return false;
+      pending = true;
+      pendingT = t;
+      pendingLower = sampleInStretch ? t - 0.5 * ds : stretchStart;
+      pendingOptics = o;
+      sampleInStretch = true;
     }
     return true;
   });
@@ -307,7 +309,7 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   ray.direction = cameraRay.direction;
   ray.tMin = 0.0;
   traversal_.intervals(ray, sink, stats);
-  if (pending && !stopped) composite(pendingOptics, pendingT, pendingLower, std::min(pendingT + 0.5 * ds, lastOut));
+  if (pending && !stopped) resolvePending(lastOut);
   result.alpha = 1.0 - transmittance;
   return result;
 }

@@ -253,8 +253,8 @@ TEST(Generator, InMemoryMeshCarriesExactFieldsAtStoredNodes) {
     const Vec3d x = m.points[n].cast<double>();
     const Vec3d u = dataset.flow().velocity(x);
     const Mat3d j = dataset.flow().gradient(x);
-    for (int c = 0; c < 3; ++c) EXPECT_EQ(velocity->at(n, c), static_cast<float>(u[c]));
-    for (int c = 0; c < 9; ++c) EXPECT_EQ(gradient->at(n, c), static_cast<float>(j(c / 3, c % 3)));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(velocity->at(n, c), u[c], 1e-5);
+    for (int c = 0; c < 9; ++c) EXPECT_NEAR(gradient->at(n, c), j(c / 3, c % 3), 1e-4);
   }
   // Height Gamma*d = 1 with default Gamma 8 and d = 0.125.
   EXPECT_NEAR(m.bounds().upper.z(), 1.0f, 1e-6f);

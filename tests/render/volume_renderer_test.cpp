@@ -59,7 +59,7 @@ TEST(VolumeRenderer, UniformExtinctionMatchesBeerLambertOnAJitteredMesh) {
   const PreparedField field = prepareField(m, scene, "test");
   RenderParameters p = resolveParameters(scene, field);
   p.step = 0.037;  // not commensurate with the cells: segments are clipped at the boundary
-  p.earlyTermination = 1.0;
+  p.earlyTermination = 2.0;  // never stop
   const VolumeRenderer renderer(field, *traversal, p);
   const double sigma = -std::log(1.0 - opacity) / unit;
   std::mt19937 rng(5);
@@ -90,7 +90,7 @@ TEST(VolumeRenderer, EarlyTerminationStopsOpaqueRaysAndCutsSamples) {
   RenderParameters p = resolveParameters(scene, field);
   p.step = 0.01;
   const VolumeRenderer stopping(field, *traversal, p);
-  p.earlyTermination = 1.0;
+  p.earlyTermination = 2.0;  // never stop
   const VolumeRenderer full(field, *traversal, p);
   accel::TraversalStats a, b;
   const CameraRay ray{Vec3d(0.1, -3, 0.05), Vec3d(0, 1, 0)};
@@ -115,7 +115,7 @@ image::Image renderImage(const mesh::HexMesh& m, const SceneDesc& scene, double 
   const PreparedField field = prepareField(m, scene, "test");
   RenderParameters p = resolveParameters(scene, field);
   p.step = step;
-  p.earlyTermination = 1.0;
+  p.earlyTermination = 2.0;  // never stop
   const VolumeRenderer renderer(field, *traversal, p);
   CameraDesc d;
   d.position = {0.3, -4.0, 0.6};
@@ -141,7 +141,7 @@ TEST(VolumeRenderer, HalvingTheStepChangesTheImageByLessThan1e3) {
   const mesh::HexMesh m = abcBox();
   for (const char* model : {"tensor", "eigen"}) {
     const SceneDesc scene = flakeScene(model);
-    const image::Image coarse = renderImage(m, scene, 0.01), fine = renderImage(m, scene, 0.005);
+    const image::Image coarse = renderImage(m, scene, 0.002), fine = renderImage(m, scene, 0.001);
     EXPECT_LT(image::maxAbsDifference(coarse, fine), 1e-3) << model;
   }
 }

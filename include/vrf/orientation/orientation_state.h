@@ -80,13 +80,32 @@ struct GlossyLobe {
         isoValue(1.0 / (exponent + 1.0)) {}
 };
 
+/// x^p for x >= 0: repeated squaring when p is a small whole number, std::pow otherwise.
+inline double lobePower(double x, double p) {
+  if (p >= 1.0 && p <= 64.0 && p == std::floor(p)) {
+    auto n = static_cast<unsigned>(p);
+    double result = 1.0, base = x;
+    while (n != 0) {
+      if (n & 1u) result *= base;
+      base *= base;
+      n >>= 1u;
+    }
+    return result;
+  }
+  return std::pow(x, p);
+}
+
 /// Glossy response P_p(d) = orientation average of |n.d|^p (§3.3):
 /// ORIENTED |n.d|^p, TUMBLING c_p (1 - (a.d)^2)^(p/2), ISO 1/(p+1).
 inline double glossyResponse(const OrientationState& s, const Vec3d& d, const GlossyLobe& lobe) {
   const double ad = s.axis.dot(d);
   const double sin2 = std::max(0.0, 1.0 - ad * ad);
-  return s.wOriented * std::pow(std::abs(s.normal.dot(d)), lobe.p) +
-         s.wTumbling * lobe.tumblingScale * std::pow(sin2, 0.5 * lobe.p) + s.wIso * lobe.isoValue;
+  // Only evaluate the terms whose weight is non-zero: pow() dominates the per-sample cost, and
+  // integer exponents (the default p = 20) use exact repeated squaring instead.
+  double value = s.wIso * lobe.isoValue;
+  if (s.wOriented != 0.0) value += s.wOriented * lobePower(std::abs(s.normal.dot(d)), lobe.p);
+  if (s.wTumbling != 0.0) value += s.wTumbling * lobe.tumblingScale * lobePower(std::sqrt(sin2), lobe.p);
+  return value;
 }
 
 /// Which direction d enters the eigen-method intensities (§2.4): the light vector l (diffuse

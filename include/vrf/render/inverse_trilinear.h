@@ -4,6 +4,7 @@
 /// the tolerances are named here and cited by the tests.
 
 #include <array>
+#include <cmath>
 
 #include "vrf/core/types.h"
 #include "vrf/field/hex_shape.h"
@@ -27,7 +28,13 @@ inline int inverseTrilinear(const std::array<Vec3d, 8>& nodes, const Vec3d& p, V
     Vec3d x = Vec3d::Zero();
     for (std::size_t i = 0; i < 8; ++i) x += n[i] * nodes[i];
     const Mat3d jacobian = field::hexParametricGradient(nodes, field::hexShapeDerivatives(xi));
-    const Vec3d step = jacobian.partialPivLu().solve(x - p);
+    // Cramer's rule through the adjugate: a valid cell has det > 0 everywhere inside.
+    const Vec3d c0 = jacobian.col(0), c1 = jacobian.col(1), c2 = jacobian.col(2);
+    const Vec3d r0 = c1.cross(c2), r1 = c2.cross(c0), r2 = c0.cross(c1);
+    const double det = c0.dot(r0);
+    if (!(std::abs(det) > 0.0)) return -1;
+    const Vec3d residual = x - p;
+    const Vec3d step = Vec3d(r0.dot(residual), r1.dot(residual), r2.dot(residual)) / det;
     if (!step.allFinite()) return -1;
     xi = (xi - step).cwiseMax(-kInverseMapMargin).cwiseMin(1.0 + kInverseMapMargin);
     if (step.cwiseAbs().maxCoeff() < kInverseMapTolerance) {

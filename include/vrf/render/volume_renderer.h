@@ -4,9 +4,11 @@
 /// transfer function) per sample, premultiplied front-to-back "over", early termination, and the
 /// background applied once at the end (vrf-model.md §3.3).
 ///
-/// Each sample stands for the segment [t_k - Δs/2, t_k + Δs/2] clipped to the stretch of the ray
-/// inside the mesh, and its opacity is 1 - exp(-sigma·length): per unit length, so the image does
-/// not depend on the step, and the boundary segments are exact. Which cell evaluates a sample
+/// Each sample stands for the segment [t_k - Δs/2, t_k + Δs/2], the first and last sample of each
+/// stretch of the ray inside the mesh extended to the stretch's ends, so the segments partition
+/// the stretch; its opacity is 1 - exp(-sigma·length): per unit length, so the image does not
+/// depend on the step, and a uniform medium gives Beer–Lambert exactly. (A stretch shorter than
+/// the step that holds no lattice point contributes nothing: a grazing-ray limitation.) Which cell evaluates a sample
 /// never changes its t, so tiles, threads and (later) ranks cannot introduce seams.
 
 #include <cstdint>
