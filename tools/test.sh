@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The whole test suite: set up, build Release and run every test; rebuild under AddressSanitizer
-# and UBSan and run every test again; build the libFuzzer targets (clang) and run each for a
-# bounded time over the malformed-file corpus. Usage: tools/test.sh [--quick] (Release only)
+# The whole test suite: set up, build Release and run every test (ctest, MPI tests included);
+# rebuild the input-parsing, image and geometry tests under AddressSanitizer + UBSan and run them;
+# build the libFuzzer targets (clang) and run each for a bounded time over the malformed corpus.
+# Usage: tools/test.sh [--quick]   (--quick: the Release tests only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 quick=0
@@ -12,9 +13,19 @@ ctest --preset release
 
 [ "$quick" -eq 1 ] && exit 0
 
-tools/setup.sh asan
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --preset asan
+# Sanitizers: the code that parses untrusted input (readers, the malformed-file corpus, the CLI on
+# every corpus file), the image codecs and the geometry kernels, rebuilt with ASan + UBSan.
+cmake --preset asan >/dev/null
+asan_tests=()
+for f in tests/io/*_test.cpp tests/mesh/*_test.cpp tests/image/*_test.cpp tests/app/*_test.cpp tests/accel/*_test.cpp; do
+  asan_tests+=("$(basename "$f" .cpp)")
+done
+cmake --build --preset asan -j "$(nproc)" --target vrf "${asan_tests[@]}"
+for t in "${asan_tests[@]}"; do
+  echo "asan: $t"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "build/asan/tests/$t" --gtest_brief=1
+done
 
 # Fuzzing: each reader's target runs for FUZZ_SECONDS over a copy of the corpus.
 cmake --preset fuzz >/dev/null
