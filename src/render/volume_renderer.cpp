@@ -278,10 +278,17 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
         cell.u[i] = field::vectorAt(*field_.velocity, n);
       }
     }
+    const TrilinearMap map(cell.x);
+    const Vec3d stepVector = ds * cameraRay.direction;
     Vec3d xi = Vec3d::Constant(0.5);
+    Mat3d inverse;
+    bool predicted = false;
     for (; (k + 0.5) * ds < interval.tOut; k += 1.0) {
       const double t = (k + 0.5) * ds;
-      if (inverseTrilinear(cell.x, cameraRay.origin + t * cameraRay.direction, xi) < 0) ++result.newtonFailures;
+      // Predict from the previous sample of this cell (one free Newton step along the ray).
+      if (predicted) xi = (xi + inverse * stepVector).cwiseMax(0.0).cwiseMin(1.0);
+      predicted = map.solve(cameraRay.origin + t * cameraRay.direction, xi, &inverse) > 0;
+      if (!predicted) ++result.newtonFailures;
       const std::array<double, 8> w = field::hexShape(xi);
       SampleOptics o;
       if (!flake) {

@@ -8,6 +8,7 @@
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/core/parallel.h"
 #include "vrf/gen/generator.h"
+#include "vrf/field/hex_shape.h"
 #include "vrf/render/inverse_trilinear.h"
 
 namespace vrf::render {

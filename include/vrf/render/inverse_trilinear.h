@@ -2,48 +2,93 @@
 /// \file Inverse of the trilinear isoparametric map of a hex: the parametric point xi in [0,1]^3
 /// whose image is a given physical point. Newton's method on x(xi) - p = 0 with the map Jacobian;
 /// the tolerances are named here and cited by the tests.
+///
+/// The map is kept in monomial form x(r,s,t) = a0 + a1 r + a2 s + a3 t + a4 rs + a5 rt + a6 st
+/// + a7 rst, built once per cell interval: one Newton iteration then costs a few vector
+/// multiply-adds instead of evaluating eight shape functions and their derivatives.
 
 #include <array>
 #include <cmath>
 
 #include "vrf/core/types.h"
-#include "vrf/field/hex_shape.h"
 
 namespace vrf::render {
 
 /// Newton stops when the parametric step is below this (xi is dimensionless, cells are [0,1]^3).
 inline constexpr double kInverseMapTolerance = 1e-10;
-/// Newton gives up after this many iterations (warm-started samples converge in 1-3).
+/// Newton gives up after this many iterations (predicted starts converge in 1-3).
 inline constexpr int kInverseMapMaxIterations = 20;
 /// Iterates are kept within [-kInverseMapMargin, 1 + kInverseMapMargin] so a wild step on a
 /// strongly curved cell cannot leave the map's well-behaved region.
 inline constexpr double kInverseMapMargin = 0.25;
 
-/// Solves x(xi) = p for xi, starting from `xi` (a warm start: the previous sample's value).
-/// Returns the number of iterations used, or -1 if Newton did not converge (xi then holds the
-/// last iterate). The result is clamped to [0,1]^3: callers only ask for points inside the cell.
-inline int inverseTrilinear(const std::array<Vec3d, 8>& nodes, const Vec3d& p, Vec3d& xi) {
-  for (int iteration = 1; iteration <= kInverseMapMaxIterations; ++iteration) {
-    const std::array<double, 8> n = field::hexShape(xi);
-    Vec3d x = Vec3d::Zero();
-    for (std::size_t i = 0; i < 8; ++i) x += n[i] * nodes[i];
-    const Mat3d jacobian = field::hexParametricGradient(nodes, field::hexShapeDerivatives(xi));
-    // Cramer's rule through the adjugate: a valid cell has det > 0 everywhere inside.
-    const Vec3d c0 = jacobian.col(0), c1 = jacobian.col(1), c2 = jacobian.col(2);
-    const Vec3d r0 = c1.cross(c2), r1 = c2.cross(c0), r2 = c0.cross(c1);
-    const double det = c0.dot(r0);
-    if (!(std::abs(det) > 0.0)) return -1;
-    const Vec3d residual = x - p;
-    const Vec3d step = Vec3d(r0.dot(residual), r1.dot(residual), r2.dot(residual)) / det;
-    if (!step.allFinite()) return -1;
-    xi = (xi - step).cwiseMax(-kInverseMapMargin).cwiseMin(1.0 + kInverseMapMargin);
-    if (step.cwiseAbs().maxCoeff() < kInverseMapTolerance) {
-      xi = xi.cwiseMax(0.0).cwiseMin(1.0);
-      return iteration;
-    }
+/// The trilinear map of one hex (nodes in VTK_HEXAHEDRON order) in monomial form.
+class TrilinearMap {
+ public:
+  explicit TrilinearMap(const std::array<Vec3d, 8>& x)
+      : a0_(x[0]),
+        a1_(x[1] - x[0]),
+        a2_(x[3] - x[0]),
+        a3_(x[4] - x[0]),
+        a4_(x[2] - x[1] - x[3] + x[0]),
+        a5_(x[5] - x[1] - x[4] + x[0]),
+        a6_(x[7] - x[3] - x[4] + x[0]),
+        a7_(x[6] - x[2] - x[5] - x[7] + x[1] + x[3] + x[4] - x[0]) {}
+
+  /// x(xi).
+  Vec3d point(const Vec3d& xi) const {
+    const double r = xi.x(), s = xi.y(), t = xi.z();
+    return a0_ + r * a1_ + s * a2_ + t * a3_ + (r * s) * a4_ + (r * t) * a5_ + (s * t) * a6_ + (r * s * t) * a7_;
   }
-  xi = xi.cwiseMax(0.0).cwiseMin(1.0);
-  return -1;
+
+  /// dx/dxi at xi (column a = derivative along xi_a).
+  Mat3d jacobian(const Vec3d& xi) const {
+    const double r = xi.x(), s = xi.y(), t = xi.z();
+    Mat3d j;
+    j.col(0) = a1_ + s * a4_ + t * a5_ + (s * t) * a7_;
+    j.col(1) = a2_ + r * a4_ + t * a6_ + (r * t) * a7_;
+    j.col(2) = a3_ + r * a5_ + s * a6_ + (r * s) * a7_;
+    return j;
+  }
+
+  /// Solves x(xi) = p by Newton from the start value in `xi` (a prediction from the previous
+  /// sample). Returns the iterations used, or -1 if Newton did not converge (xi then holds the
+  /// clamped last iterate). The result is clamped to [0,1]^3: callers only ask for points inside
+  /// the cell. If `inverse` is given it receives (dx/dxi)^-1 at the solution, which lets the
+  /// caller predict the next sample: xi_next ≈ xi + inverse · (p_next - p).
+  int solve(const Vec3d& p, Vec3d& xi, Mat3d* inverse = nullptr) const {
+    for (int iteration = 1; iteration <= kInverseMapMaxIterations; ++iteration) {
+      const Mat3d j = jacobian(xi);
+      // Cramer's rule through the adjugate: a valid cell has det > 0 everywhere inside.
+      const Vec3d c0 = j.col(0), c1 = j.col(1), c2 = j.col(2);
+      const Vec3d r0 = c1.cross(c2), r1 = c2.cross(c0), r2 = c0.cross(c1);
+      const double det = c0.dot(r0);
+      if (!(std::abs(det) > 0.0)) return -1;
+      const Vec3d residual = point(xi) - p;
+      const Vec3d step = Vec3d(r0.dot(residual), r1.dot(residual), r2.dot(residual)) / det;
+      if (!step.allFinite()) return -1;
+      xi = (xi - step).cwiseMax(-kInverseMapMargin).cwiseMin(1.0 + kInverseMapMargin);
+      if (step.cwiseAbs().maxCoeff() < kInverseMapTolerance) {
+        if (inverse != nullptr) {
+          inverse->row(0) = r0.transpose() / det;
+          inverse->row(1) = r1.transpose() / det;
+          inverse->row(2) = r2.transpose() / det;
+        }
+        xi = xi.cwiseMax(0.0).cwiseMin(1.0);
+        return iteration;
+      }
+    }
+    xi = xi.cwiseMax(0.0).cwiseMin(1.0);
+    return -1;
+  }
+
+ private:
+  Vec3d a0_, a1_, a2_, a3_, a4_, a5_, a6_, a7_;
+};
+
+/// One-shot form: solves x(xi) = p for the hex with nodes `nodes`, starting from `xi`.
+inline int inverseTrilinear(const std::array<Vec3d, 8>& nodes, const Vec3d& p, Vec3d& xi) {
+  return TrilinearMap(nodes).solve(p, xi);
 }
 
 }  // namespace vrf::render
