@@ -3,5 +3,5 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 foreach(source IN LISTS bench_sources)
   get_filename_component(bench_name ${source} NAME_WE)
   add_executable(${bench_name} ${source})
-  target_link_libraries(${bench_name} PRIVATE vrf::app benchmark::benchmark)
+  target_link_libraries(${bench_name} PRIVATE vrf::app vrf::parallel benchmark::benchmark)
 endforeach()
