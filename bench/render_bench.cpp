@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "vrf/core/process_memory.h"
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/core/parallel.h"
 #include "vrf/gen/generator.h"
@@ -32,17 +33,6 @@ struct Summary {
 Summary summarize(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return {v.front(), v[v.size() / 2]};
-}
-
-long peakRssBytes() {
-  FILE* f = std::fopen("/proc/self/status", "r");
-  if (!f) return 0;
-  char line[256];
-  long kb = 0;
-  while (std::fgets(line, sizeof line, f))
-    if (std::strncmp(line, "VmHWM:", 6) == 0) kb = std::strtol(line + 6, nullptr, 10);
-  std::fclose(f);
-  return kb * 1024;
 }
 
 }  // namespace
@@ -116,7 +106,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(last.samples),
                 static_cast<unsigned long long>(last.traversal.fallbacks));
   }
-  std::printf("peak RSS %.1f MB (%.1f B/cell)\n", double(peakRssBytes()) / 1e6,
-              double(peakRssBytes()) / double(mesh.cellCount()));
+  std::printf("peak RSS %.1f MB (%.1f B/cell)\n", double(vrf::peakResidentBytes()) / 1e6,
+              double(vrf::peakResidentBytes()) / double(mesh.cellCount()));
   return 0;
 }

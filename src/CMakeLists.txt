@@ -1,6 +1,6 @@
 # One static library per module, linked in a one-way order:
 #   core <- mesh <- io <- gen
-#   core <- image                      (OpenEXR, libpng live here only)
+#   core <- image                      (OpenEXR, libpng, libtiff live here only)
 #   mesh <- field <- orientation       (GSL lives in orientation only)
 #   mesh <- accel                      (Embree lives here only)
 #   core, image <- parallel             (MPI lives in parallel/mpi_communicator.cpp only)
@@ -32,7 +32,7 @@ target_include_directories(vrf_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated
 vrf_add_module(mesh DEPS vrf::core)
 vrf_add_module(io DEPS vrf::mesh PRIVATE_DEPS pugixml::pugixml ZLIB::ZLIB)
 vrf_add_module(gen DEPS vrf::io)
-vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG)
+vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG TIFF::TIFF)
 vrf_add_module(field DEPS vrf::mesh)
 vrf_add_module(orientation DEPS vrf::field PRIVATE_DEPS GSL::gsl)
 vrf_add_module(accel DEPS vrf::mesh PRIVATE_DEPS embree)

@@ -15,7 +15,8 @@ foreach(source IN LISTS test_sources)
   target_link_libraries(${test_name} PRIVATE vrf_test_support GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE
     VRF_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    VRF_EXECUTABLE="$<TARGET_FILE:vrf>")
+    VRF_EXECUTABLE="$<TARGET_FILE:vrf>"
+    VRF_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   if(source MATCHES "/tests/app/")
     add_dependencies(${test_name} vrf)  # CLI tests run the executable
   endif()
@@ -46,6 +47,13 @@ foreach(np 1 3)
   set_tests_properties(mpi_binary_swap_abort_np${np} PROPERTIES PROCESSORS ${np} TIMEOUT 60
                        LABELS mpi ENVIRONMENT "${vrf_mpi_test_env}")
 endforeach()
+
+# bench/threads-vs-ranks: the splits of 4 cores, in order, with the baseline; no MPI run.
+add_test(NAME threads_vs_ranks_dry_run
+         COMMAND ${CMAKE_SOURCE_DIR}/bench/threads-vs-ranks --dry-run --cores 4 --bind none
+                 --reps 2 --vrf $<TARGET_FILE:vrf> --set image.width=64)
+set_tests_properties(threads_vs_ranks_dry_run PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION
+  "# splits 4x1 binding=none x2\n[^\n]*--bind-to none [^\n]*-np 4 [^\n]* render [^\n]*--threads 1 [^\n]*--timings [^\n]*--set image.width=64 -o .*# splits 2x2 .*# splits 1x4 .*# baseline 1x1 ")
 
 if(VRF_FUZZ)
   file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*_fuzz.cpp)

@@ -8,8 +8,8 @@ packages=(
   build-essential cmake ninja-build pkg-config clang libclang-rt-14-dev
   libembree-dev libtbb-dev libeigen3-dev libgsl-dev libopenexr-dev
   libopenmpi-dev openmpi-bin libpugixml-dev nlohmann-json3-dev libcli11-dev
-  libpng-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
-  python3
+  libpng-dev libtiff-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-matplotlib
 )
 
 missing=()

@@ -9,20 +9,28 @@
 namespace vrf::accel {
 namespace {
 
-/// Rank code of one cell: rank[i] = number of local nodes with a smaller key (ties, which only a
-/// degenerate cell has, broken by local index so the ranks stay a permutation).
+/// Rank code of one cell: rank[i] = number of its corners that come before corner i in the
+/// node order. The order is by position (x, then y, then z), so it depends on the geometry
+/// alone: one process and every rank of a distributed run, whatever their node numbering, split
+/// each face along the same diagonal. Nodes at the same position (only a degenerate cell has
+/// them) are ordered by global id (or index), then by corner, so the ranks stay a permutation.
 std::uint32_t cellRankCode(const mesh::HexMesh& mesh, mesh::CellId cell) {
   const mesh::Hex& nodes = mesh.cells[cell];
   const bool global = mesh.globalNodeIds.size() == mesh.points.size();
-  std::int64_t key[8];
-  for (unsigned i = 0; i < 8; ++i) {
-    key[i] = global ? mesh.globalNodeIds[nodes[i]] : static_cast<std::int64_t>(nodes[i]);
-  }
+  const auto before = [&](unsigned j, unsigned i) {
+    const Vec3f& a = mesh.points[nodes[j]];
+    const Vec3f& b = mesh.points[nodes[i]];
+    for (int axis = 0; axis < 3; ++axis)
+      if (a[axis] != b[axis]) return a[axis] < b[axis];
+    const std::int64_t kj = global ? mesh.globalNodeIds[nodes[j]] : static_cast<std::int64_t>(nodes[j]);
+    const std::int64_t ki = global ? mesh.globalNodeIds[nodes[i]] : static_cast<std::int64_t>(nodes[i]);
+    return kj < ki || (kj == ki && j < i);
+  };
   std::uint32_t code = 0;
   for (unsigned i = 0; i < 8; ++i) {
     std::uint32_t rank = 0;
     for (unsigned j = 0; j < 8; ++j) {
-      if (key[j] < key[i] || (key[j] == key[i] && j < i)) ++rank;
+      if (j != i && before(j, i)) ++rank;
     }
     code |= rank << (3u * i);
   }

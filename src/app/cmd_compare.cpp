@@ -2,8 +2,8 @@
 // ParaView or VisIt screenshot). Exit codes: 0 within every given threshold, 3 past one, 1 bad
 // input or usage (unreadable image, size mismatch, bad option), 2 internal error.
 //
-// Both images are brought into one space first (--space, default display: EXR values are clamped
-// to [0, 1] and sRGB-encoded, PNG/PPM codes are used as stored) with alpha handled per --alpha
+// Both images are brought into one space first (--space, default display: EXR and float TIFF
+// values are clamped to [0, 1] and sRGB-encoded, PNG/PPM/8-16-bit TIFF codes are used as stored) with alpha handled per --alpha
 // (default composite-black: colour over black, alpha dropped, so an EXR with coverage compares
 // with an opaque screenshot; premultiplying is done in linear light).
 // B may be resampled to A's size (--resize-reference, bilinear, in the comparison space) and both
@@ -67,6 +67,7 @@ image::AlphaMode alphaMode(const std::string& name) {
 struct Side {
   image::Image image;
   image::SampleEncoding encoding{};
+  std::string format;  ///< "exr", "png", "tiff" or "ppm".
   std::size_t nonFinite = 0;
   int fileWidth = 0, fileHeight = 0;
 };
@@ -75,6 +76,7 @@ Side readSide(const std::string& path, const CompareOptions& o) {
   Side s;
   const image::Image raw = image::readImageFile(path);
   s.encoding = image::fileSampleEncoding(path);
+  s.format = image::imageFileFormat(path);
   s.fileWidth = raw.width();
   s.fileHeight = raw.height();
   const auto space = o.space == "linear" ? image::CompareSpace::Linear : image::CompareSpace::Display;
@@ -107,16 +109,13 @@ nlohmann::json jsonNumberOrNull(double v) { return std::isfinite(v) ? nlohmann::
 
 nlohmann::json toJson(const image::CompareMetrics& m, const CompareOptions& o, const Side& a, const Side& b,
                       const std::vector<std::string>& failed) {
-  const auto kind = [](const Side& s) {
-    return s.encoding == image::SampleEncoding::LinearPremultiplied ? "exr" : "png/ppm";
-  };
   nlohmann::json thresholds = nlohmann::json::object();
   if (!std::isnan(o.minPsnr)) thresholds["psnr"] = o.minPsnr;
   if (!std::isnan(o.maxRmse)) thresholds["rmse"] = o.maxRmse;
   if (!std::isnan(o.minSsim)) thresholds["ssim"] = o.minSsim;
   return nlohmann::json{
-      {"a", {{"file", o.a}, {"format", kind(a)}, {"width", a.fileWidth}, {"height", a.fileHeight}}},
-      {"b", {{"file", o.b}, {"format", kind(b)}, {"width", b.fileWidth}, {"height", b.fileHeight}}},
+      {"a", {{"file", o.a}, {"format", a.format}, {"width", a.fileWidth}, {"height", a.fileHeight}}},
+      {"b", {{"file", o.b}, {"format", b.format}, {"width", b.fileWidth}, {"height", b.fileHeight}}},
       {"width", m.width},
       {"height", m.height},
       {"channels", m.channels},
@@ -200,7 +199,7 @@ void runCompare(const CompareOptions& o) {
 void registerCompareCommand(CLI::App& app) {
   auto options = std::make_shared<CompareOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "compare", "Compare two images (EXR, PNG, PPM): RMSE, PSNR, SSIM, max difference; exit 3 past a threshold");
+      "compare", "Compare two images (EXR, PNG, TIFF, PPM): RMSE, PSNR, SSIM, max difference; exit 3 past a threshold");
   cmd->add_option("a", options->a, "Image A (e.g. the vrf render)")->required();
   cmd->add_option("b", options->b, "Image B, the reference (e.g. a ParaView or VisIt screenshot)")->required();
   cmd->add_option("--threshold-psnr", options->minPsnr, "Fail (exit 3) when PSNR is below this (dB)");

@@ -3,6 +3,7 @@
 // --default-scene renders the built-in default scene.
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 #include "commands.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
+#include "vrf/parallel/mpi_communicator.h"
 #include "vrf/render/render_job.h"
 #include "vrf/render/scene.h"
 
@@ -25,6 +27,7 @@ struct RenderOptions {
   bool quiet = false;
   bool defaultScene = false;
   std::string invalid = "error";
+  std::string timings;
 };
 
 void runRender(const RenderOptions& o) {
@@ -54,9 +57,35 @@ void runRender(const RenderOptions& o) {
   job.sceneDirectory = directory;
   job.quiet = o.quiet;
   job.validation = o.invalid == "warn" ? mesh::ValidationPolicy::Warn : mesh::ValidationPolicy::Error;
-  const render::RenderReport report = render::runRenderJob(scene, job);
-  if (!o.quiet)
-    for (const auto& file : report.exrFiles) std::fprintf(stderr, "vrf: wrote %s\n", file.c_str());
+  job.timingsPath = o.timings;
+  const auto reportFiles = [&](const render::RenderReport& report) {
+    if (!o.quiet)
+      for (const auto& file : report.exrFiles) std::fprintf(stderr, "vrf: wrote %s\n", file.c_str());
+  };
+  render::checkJob(scene, parallel::launcherSize());
+  if (!parallel::launchedByMpiRun()) {
+    reportFiles(render::runRenderJob(scene, job));
+    return;
+  }
+  // Under mpirun: every rank runs the job on its share; a failure on any rank ends all of them
+  // with the message printed once (runWithMpi).
+  int argc = 0;
+  char** argv = nullptr;
+  const int code = parallel::runWithMpi(argc, argv, [&](parallel::Communicator& communicator) {
+    reportFiles(render::runRenderJob(scene, job, &communicator));
+    return 0;
+  });
+  if (code != 0) std::exit(code);
+}
+
+/// Errors every rank finds alike before MPI starts (a bad scene) are printed by rank 0 only.
+void runRenderOnce(const RenderOptions& o) {
+  try {
+    runRender(o);
+  } catch (const InputError&) {
+    if (parallel::launchedByMpiRun() && parallel::launcherRank() != 0) std::exit(1);
+    throw;
+  }
 }
 
 }  // namespace
@@ -74,7 +103,9 @@ void registerRenderCommand(CLI::App& app) {
   cmd->add_flag("--default-scene", options->defaultScene, "Render the built-in default scene");
   cmd->add_option("--invalid", options->invalid, "Invalid cells or NaN/Inf values: error (default) or warn")
       ->check(CLI::IsMember({"error", "warn"}));
-  cmd->callback([options] { runRender(*options); });
+  cmd->add_option("--timings", options->timings,
+                  "Write the phase times, per-rank peak memory and bytes sent as JSON here (rank 0)");
+  cmd->callback([options] { runRenderOnce(*options); });
 }
 
 }  // namespace vrf::app

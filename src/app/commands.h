@@ -14,5 +14,6 @@ void registerDeriveCommand(CLI::App& app);
 void registerRenderCommand(CLI::App& app);
 void registerCompareCommand(CLI::App& app);
 void registerCameraCommand(CLI::App& app);
+void registerPartitionCommand(CLI::App& app);
 
 }  // namespace vrf::app

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   vrf::app::registerRenderCommand(app);
   vrf::app::registerCompareCommand(app);
   vrf::app::registerCameraCommand(app);
+  vrf::app::registerPartitionCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -79,18 +79,15 @@ Vec3d Dataset::position(std::uint64_t node) const {
   return x;
 }
 
-mesh::HexMesh Dataset::toMesh() const {
-  mesh::HexMesh mesh;
-  const auto nodes = static_cast<std::size_t>(shape_->nodeCount());
-  const auto cells = static_cast<std::size_t>(shape_->cellCount());
+void Dataset::fillNodes(std::span<const std::uint64_t> nodeIds, mesh::HexMesh& mesh) const {
+  const std::size_t nodes = nodeIds.size();
   mesh.points.resize(nodes);
-  mesh.cells.resize(cells);
   mesh::DataArray velocity{std::string(kVelocityArray), 3, std::vector<float>(3 * nodes), options_.precision};
   mesh::DataArray gradient{std::string(kGradientArray), 9, {}, options_.precision};
   if (options_.gradient) gradient.values.resize(9 * nodes);
   parallelForChunks(nodes, kGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t n = begin; n < end; ++n) {
-      const Vec3d x = position(n);
+      const Vec3d x = position(nodeIds[n]);
       mesh.points[n] = x.cast<float>();
       const Vec3d v = flow_->velocity(x);
       for (int c = 0; c < 3; ++c) velocity.values[3 * n + static_cast<std::size_t>(c)] = static_cast<float>(v[c]);
@@ -100,14 +97,48 @@ mesh::HexMesh Dataset::toMesh() const {
       for (std::size_t c = 0; c < 9; ++c) gradient.values[9 * n + c] = static_cast<float>(j[c]);
     }
   });
-  parallelForChunks(cells, kGrain, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t c = begin; c < end; ++c) {
-      const CellNodes ids = shape_->cell(c);
-      for (std::size_t k = 0; k < 8; ++k) mesh.cells[c][k] = static_cast<mesh::NodeId>(ids[k]);
-    }
-  });
   mesh.pointData.add(std::move(velocity));
   if (options_.gradient) mesh.pointData.add(std::move(gradient));
+}
+
+mesh::HexMesh Dataset::toMesh() const {
+  mesh::HexMesh mesh;
+  const auto nodes = static_cast<std::size_t>(shape_->nodeCount());
+  const auto cells = static_cast<std::size_t>(shape_->cellCount());
+  std::vector<std::uint64_t> ids(nodes);
+  for (std::size_t n = 0; n < nodes; ++n) ids[n] = n;
+  fillNodes(ids, mesh);
+  mesh.cells.resize(cells);
+  parallelForChunks(cells, kGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      const CellNodes cellIds = shape_->cell(c);
+      for (std::size_t k = 0; k < 8; ++k) mesh.cells[c][k] = static_cast<mesh::NodeId>(cellIds[k]);
+    }
+  });
+  return mesh;
+}
+
+mesh::HexMesh Dataset::toMeshPart(std::uint64_t cellBegin, std::uint64_t cellEnd) const {
+  if (cellBegin > cellEnd || cellEnd > shape_->cellCount())
+    throw InternalError("Dataset::toMeshPart: cell range [" + std::to_string(cellBegin) + ", " +
+                        std::to_string(cellEnd) + ") outside the " + std::to_string(shape_->cellCount()) + " cells");
+  mesh::HexMesh mesh;
+  const auto cells = static_cast<std::size_t>(cellEnd - cellBegin);
+  std::vector<CellNodes> cellIds(cells);
+  std::vector<std::uint64_t> nodes;
+  nodes.reserve(cells * 2);
+  for (std::size_t c = 0; c < cells; ++c) {
+    cellIds[c] = shape_->cell(cellBegin + c);
+    nodes.insert(nodes.end(), cellIds[c].begin(), cellIds[c].end());
+  }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  fillNodes(nodes, mesh);
+  mesh.cells.resize(cells);
+  for (std::size_t c = 0; c < cells; ++c)
+    for (std::size_t k = 0; k < 8; ++k)
+      mesh.cells[c][k] = static_cast<mesh::NodeId>(std::lower_bound(nodes.begin(), nodes.end(), cellIds[c][k]) - nodes.begin());
+  mesh.globalNodeIds.assign(nodes.begin(), nodes.end());
   return mesh;
 }
 

@@ -5,8 +5,10 @@
 #include <fstream>
 #include <limits>
 
+#include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
+#include "vrf/image/tiff.h"
 
 namespace vrf::image {
 namespace {
@@ -164,7 +166,12 @@ SampleEncoding fileSampleEncoding(const std::filesystem::path& path) {
   char magic[4] = {0, 0, 0, 0};
   in.read(magic, 4);
   const bool exr = in.gcount() == 4 && magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
-  return exr ? SampleEncoding::LinearPremultiplied : SampleEncoding::DisplayStraight;
+  if (exr) return SampleEncoding::LinearPremultiplied;
+  // A float TIFF holds linear light like EXR (readTiff premultiplies it); 8/16-bit TIFFs hold codes.
+  if (in.gcount() == 4 && hasTiffSignature(std::string_view(magic, 4)))
+    return decodeTiffLayout(readWholeFile(path), path.string()).floatSamples ? SampleEncoding::LinearPremultiplied
+                                                                             : SampleEncoding::DisplayStraight;
+  return SampleEncoding::DisplayStraight;
 }
 
 double srgbToLinear(double encoded) {

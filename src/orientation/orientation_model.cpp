@@ -22,14 +22,19 @@ void checkInputs(const mesh::DataArray& gradient, const mesh::DataArray* velocit
 
 }  // namespace
 
-ReferenceScales measureScales(const mesh::DataArray& gradient, const mesh::DataArray* velocity) {
+ReferenceScales measureScales(const mesh::DataArray& gradient, const mesh::DataArray* velocity,
+                              std::span<const std::uint8_t> nodeMask) {
   checkInputs(gradient, velocity);
   const std::size_t nodes = gradient.tuples();
+  if (!nodeMask.empty() && nodeMask.size() != nodes)
+    throw InternalError("measureScales: node mask of " + std::to_string(nodeMask.size()) + " entries for " +
+                        std::to_string(nodes) + " nodes");
   const std::size_t chunks = (nodes + kGrain - 1) / kGrain;
   std::vector<ReferenceScales> partial(chunks);
   parallelForChunks(nodes, kGrain, [&](std::size_t begin, std::size_t end) {
     ReferenceScales s;
     for (std::size_t n = begin; n < end; ++n) {
+      if (!nodeMask.empty() && nodeMask[n] == 0) continue;
       const Mat3d j = field::gradientAt(gradient, n);
       Mat3d dev = j;
       dev.diagonal().array() -= j.trace() / 3.0;

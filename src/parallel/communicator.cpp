@@ -42,15 +42,47 @@ std::vector<std::byte> Communicator::receive(int source, int tag) {
 std::vector<std::byte> Communicator::exchange(int partner, int tag,
                                               std::span<const std::byte> data) {
   checkPeer(partner, tag, "exchange");
-  std::vector<std::byte> received = exchangeBytes(partner, tag, data);
+  std::vector<std::byte> received = shiftBytes(partner, partner, tag, data);
   count(data.size());
   return received;
 }
 
-std::vector<std::byte> Communicator::exchangeBytes(int partner, int tag,
-                                                   std::span<const std::byte> data) {
-  sendBytes(partner, tag, data);
-  return receiveBytes(partner, tag);
+std::vector<std::byte> Communicator::shift(int destination, int source, int tag,
+                                           std::span<const std::byte> data) {
+  checkPeer(destination, tag, "shift");
+  checkPeer(source, tag, "shift");
+  std::vector<std::byte> received = shiftBytes(destination, source, tag, data);
+  count(data.size());
+  return received;
+}
+
+std::vector<std::byte> Communicator::shiftBytes(int destination, int source, int tag,
+                                                std::span<const std::byte> data) {
+  sendBytes(destination, tag, data);
+  return receiveBytes(source, tag);
+}
+
+std::vector<std::vector<std::byte>> Communicator::allgather(std::span<const std::byte> data, int tag) {
+  std::vector<std::vector<std::byte>> outgoing(static_cast<std::size_t>(size()),
+                                               std::vector<std::byte>(data.begin(), data.end()));
+  return alltoall(std::move(outgoing), tag);
+}
+
+std::vector<std::vector<std::byte>> Communicator::alltoall(std::vector<std::vector<std::byte>> outgoing, int tag) {
+  const int p = size(), me = rank();
+  if (outgoing.size() != static_cast<std::size_t>(p))
+    throw InternalError("Communicator::alltoall: " + std::to_string(outgoing.size()) + " buffers for " +
+                        std::to_string(p) + " ranks");
+  std::vector<std::vector<std::byte>> incoming(static_cast<std::size_t>(p));
+  incoming[static_cast<std::size_t>(me)] = std::move(outgoing[static_cast<std::size_t>(me)]);
+  // Round r: send to me + r, receive from me - r. Every rank is in exactly one send and one
+  // receive per round, so the ring never deadlocks even with synchronous sends.
+  for (int r = 1; r < p; ++r) {
+    const int destination = (me + r) % p, source = (me - r + p) % p;
+    incoming[static_cast<std::size_t>(source)] = shift(destination, source, tag, outgoing[static_cast<std::size_t>(destination)]);
+    std::vector<std::byte>().swap(outgoing[static_cast<std::size_t>(destination)]);
+  }
+  return incoming;
 }
 
 void Communicator::sendFloats(int destination, int tag, std::span<const float> data) {

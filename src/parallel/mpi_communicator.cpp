@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
@@ -103,16 +104,16 @@ std::vector<std::byte> MpiCommunicator::receiveBytes(int source, int tag) {
   return impl_->receiveProbed(source, tag, status);
 }
 
-std::vector<std::byte> MpiCommunicator::exchangeBytes(int partner, int tag,
-                                                      std::span<const std::byte> data) {
-  // The send is posted first, so both partners can probe for the other's message.
+std::vector<std::byte> MpiCommunicator::shiftBytes(int destination, int source, int tag,
+                                                   std::span<const std::byte> data) {
+  // The send is posted first, so every rank of a ring can probe for its source's message.
   MPI_Request request = MPI_REQUEST_NULL;
-  check(MPI_Isend(sendPointer(data), messageLength(data.size()), MPI_BYTE, partner, tag,
+  check(MPI_Isend(sendPointer(data), messageLength(data.size()), MPI_BYTE, destination, tag,
                   impl_->comm, &request),
         "MPI_Isend");
   MPI_Status status;
-  check(MPI_Probe(partner, tag, impl_->comm, &status), "MPI_Probe");
-  std::vector<std::byte> received = impl_->receiveProbed(partner, tag, status);
+  check(MPI_Probe(source, tag, impl_->comm, &status), "MPI_Probe");
+  std::vector<std::byte> received = impl_->receiveProbed(source, tag, status);
   check(MPI_Wait(&request, MPI_STATUS_IGNORE), "MPI_Wait");
   return received;
 }
@@ -139,6 +140,24 @@ void MpiCommunicator::abort(std::string_view message, int exitCode) {
   std::fflush(stderr);
   MPI_Abort(impl_->comm, exitCode);
   std::_Exit(exitCode);  // MPI_Abort does not return; this keeps [[noreturn]] honest
+}
+
+bool launchedByMpiRun() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "MPI_LOCALNRANKS"})
+    if (std::getenv(name) != nullptr) return true;
+  return false;
+}
+
+int launcherRank() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+    if (const char* value = std::getenv(name)) return std::atoi(value);
+  return 0;
+}
+
+int launcherSize() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_SIZE", "PMI_SIZE"})
+    if (const char* value = std::getenv(name)) return std::max(1, std::atoi(value));
+  return 1;
 }
 
 int runWithMpi(int& argc, char**& argv, const std::function<int(Communicator&)>& body) {

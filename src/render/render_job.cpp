@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "vrf/core/error.h"
@@ -15,6 +17,12 @@
 #include "vrf/image/exr.h"
 #include "vrf/image/png.h"
 #include "vrf/io/mesh_reader.h"
+#include "vrf/render/scene_input.h"
+#include "vrf/render/domain_partition.h"
+#include "vrf/parallel/binary_swap.h"
+#include "vrf/parallel/compositing.h"
+#include "vrf/core/atomic_file.h"
+#include "vrf/core/process_memory.h"
 
 namespace vrf::render {
 namespace {
@@ -26,28 +34,13 @@ double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-fs::path resolve(const fs::path& base, const std::string& file) {
-  const fs::path p(file);
-  return p.is_absolute() ? p : base / p;
-}
-
 mesh::HexMesh loadInput(const SceneDesc& scene, const RenderJobOptions& options, std::string& source) {
   if (!scene.input.generator.empty()) {
-    gen::GenerateOptions g;
-    g.flow = scene.input.generator;
-    g.parameters = scene.input.parameters;
-    g.jitter = scene.input.jitter;
-    g.seed = scene.input.seed;
-    if (scene.input.resolution.size() == 3) {
-      g.resolution = std::array<int, 3>{scene.input.resolution[0], scene.input.resolution[1], scene.input.resolution[2]};
-    } else if (scene.input.resolution.size() == 1) {
-      const gen::Dataset probe(g);
-      g.resolution = gen::parseResolution(std::to_string(scene.input.resolution[0]), probe.flow().domain().resolution);
-    }
+    const gen::GenerateOptions g = generatorOptions(scene.input);
     source = "generator " + g.flow;
     return gen::generateMesh(g);
   }
-  const fs::path path = resolve(options.sceneDirectory, scene.input.file);
+  const fs::path path = resolveInputPath(options.sceneDirectory, scene.input.file);
   source = path.string();
   io::LoadedMesh loaded = io::readMesh(path, {options.validation});
   if (!options.quiet)
@@ -156,59 +149,176 @@ fs::path framePath(const fs::path& output, int index, int count) {
   return p;
 }
 
-RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& options) {
+void checkJob(const SceneDesc& scene, int ranks) {
+  if (scene.frames.orbitFrames > 1 && !scene.input.timesteps.empty())
+    throwInputError("scene", "frames.orbit", "an orbit and a timestep sequence cannot be combined");
+  if (ranks <= 1) return;
+  if (scene.image.depthChannel)
+    throwInputError("scene", "image.depth_channel", "not available with more than one MPI rank (run one rank for depth)");
+  if (scene.image.sampleCountChannel)
+    throwInputError("scene", "image.sample_count_channel", "not available with more than one MPI rank");
+}
+
+namespace {
+
+/// The data of the current frame: the whole mesh (one process) or this rank's share.
+struct FrameData {
+  mesh::HexMesh mesh;
+  std::optional<LocalDomain> domain;  ///< Distributed runs: everything but the mesh (moved out).
+  std::string source;
+};
+
+/// Loads the input (or timestep `timestep` >= 0) for a distributed run; the mesh moves to `data`.
+void loadDistributed(const SceneDesc& scene, const RenderJobOptions& options, int timestep, parallel::Communicator& comm,
+                     FrameData& data, bool& geometryChanged) {
+  InputDesc input = scene.input;
+  if (timestep >= 0) {
+    input.generator.clear();
+    input.file = scene.input.timesteps[static_cast<std::size_t>(timestep)];
+  }
+  DomainLoadOptions load;
+  load.sceneDirectory = options.sceneDirectory;
+  load.validation = options.validation;
+  load.step = scene.sampling.step;
+  LocalDomain domain = loadDomain(input, load, comm);
+  if (!options.quiet)
+    for (const std::string& w : domain.warnings) std::fprintf(stderr, "vrf: %s\n", w.c_str());
+  // A timestep with the same geometry keeps the traversal: only the point data changes.
+  geometryChanged = !data.domain || domain.mesh.cells != data.mesh.cells || domain.mesh.points != data.mesh.points;
+  if (geometryChanged) {
+    data.mesh = std::move(domain.mesh);
+  } else {
+    data.mesh.pointData = std::move(domain.mesh.pointData);
+  }
+  domain.mesh = mesh::HexMesh{};
+  data.source = domain.source;
+  data.domain = std::move(domain);
+}
+
+/// The rank image's colour over the background, once, after compositing.
+void applyBackground(image::Image& img, const Vec3d& background) {
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const double transparency = 1.0 - static_cast<double>(img.at(x, y, 3));
+      for (int c = 0; c < 3; ++c)
+        img.at(x, y, c) = static_cast<float>(static_cast<double>(img.at(x, y, c)) + transparency * background[c]);
+    }
+}
+
+void writeTimings(const RenderReport& report, int frames, const fs::path& path) {
+  const PhaseTimes& t = report.times;
+  const double coreSeconds = t.render * report.threads * report.ranks;
+  std::vector<std::uint64_t> sent(report.loadBytesSent.size());
+  for (std::size_t r = 0; r < sent.size(); ++r) sent[r] = report.loadBytesSent[r] + report.compositeBytesSent[r];
+  const nlohmann::json json{
+      {"ranks", report.ranks},
+      {"threads", report.threads},
+      {"cells", report.cells},
+      {"frames", frames},
+      {"times",
+       {{"load", t.load}, {"pipeline", t.pipeline}, {"bvh", t.bvh}, {"render", t.render}, {"composite", t.composite},
+        {"write", t.write}, {"total", t.total}}},
+      {"peak_rss_bytes", report.peakResidentBytes},
+      {"bytes_sent", sent},
+      {"bytes_sent_load", report.loadBytesSent},
+      {"bytes_sent_composite", report.compositeBytesSent},
+      {"intervals", report.totals.traversal.intervals},
+      {"samples", report.totals.samples},
+      {"intervals_per_second_per_core", coreSeconds > 0 ? double(report.totals.traversal.intervals) / coreSeconds : 0.0},
+      {"samples_per_second_per_core", coreSeconds > 0 ? double(report.totals.samples) / coreSeconds : 0.0}};
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  AtomicOutputFile file(path);
+  file.write(json.dump(2) + "\n");
+  file.commit();
+}
+
+}  // namespace
+
+RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& options, parallel::Communicator* comm) {
+  const auto jobStart = Clock::now();
   RenderReport report;
   ThreadLimit limit(scene.threads);
   report.threads = activeThreadCount();
+  report.ranks = comm ? comm->size() : 1;
+  const int rank = comm ? comm->rank() : 0;
+  const bool writer = rank == 0;
+  checkJob(scene, report.ranks);
 
-  auto start = Clock::now();
-  std::string source;
-  mesh::HexMesh mesh = loadInput(scene, options, source);
-  report.times.load += secondsSince(start);
-  report.cells = mesh.cellCount();
-  report.nodes = mesh.nodeCount();
-  if (mesh.cells.empty()) throwInputError(source, "cells", "the mesh has no cells to render");
-
-  start = Clock::now();
-  const auto traversal = accel::makeCellTraversal(
-      mesh, scene.sampling.traversal == TraversalKind::AllHits ? accel::TraversalKind::AllHits : accel::TraversalKind::FaceWalk);
-  report.times.bvh += secondsSince(start);
-  report.accelBytes = traversal->memoryBytes();
-
-  const CameraDesc baseCamera = resolveCamera(scene, mesh.bounds());
   const int orbitFrames = std::max(1, scene.frames.orbitFrames);
   const int timestepFrames = 1 + static_cast<int>(scene.input.timesteps.size());
   const int frameCount = std::max(orbitFrames, timestepFrames);
-  if (orbitFrames > 1 && timestepFrames > 1)
-    throwInputError("scene", "frames.orbit", "an orbit and a timestep sequence cannot be combined");
 
+  FrameData data;
+  std::unique_ptr<accel::CellTraversal> traversal;
   std::optional<PreparedField> field;
   std::optional<VolumeRenderer> renderer;
+  std::optional<CameraDesc> baseCamera;
+  std::uint64_t compositeBytes = 0, loadBytes = 0;
+
   for (int frame = 0; frame < frameCount; ++frame) {
-    if (frame > 0 && timestepFrames > 1) {
-      start = Clock::now();
-      const fs::path path = resolve(options.sceneDirectory, scene.input.timesteps[static_cast<std::size_t>(frame - 1)]);
+    const bool newData = frame == 0 || timestepFrames > 1;
+    if (newData) {
+      auto start = Clock::now();
       renderer.reset();
       field.reset();
-      loadTimestep(mesh, path, options);
-      source = path.string();
+      bool geometryChanged = true;
+      if (comm) {
+        loadDistributed(scene, options, frame - 1, *comm, data, geometryChanged);
+        loadBytes += data.domain->bytesSent;
+      } else if (frame == 0) {
+        data.mesh = loadInput(scene, options, data.source);
+        if (data.mesh.cells.empty()) throwInputError(data.source, "cells", "the mesh has no cells to render");
+      } else {
+        const fs::path path = resolveInputPath(options.sceneDirectory, scene.input.timesteps[static_cast<std::size_t>(frame - 1)]);
+        loadTimestep(data.mesh, path, options);
+        data.source = path.string();
+        geometryChanged = false;
+      }
       report.times.load += secondsSince(start);
-    }
-    if (!field) {
+      report.cells = comm ? static_cast<std::size_t>(data.domain->globalCells) : data.mesh.cellCount();
+      report.nodes = data.mesh.nodeCount();
+
+      if (geometryChanged) {
+        start = Clock::now();
+        traversal.reset();
+        if (!data.mesh.cells.empty())
+          traversal = accel::makeCellTraversal(data.mesh, scene.sampling.traversal == TraversalKind::AllHits
+                                                              ? accel::TraversalKind::AllHits
+                                                              : accel::TraversalKind::FaceWalk);
+        report.times.bvh += secondsSince(start);
+        report.accelBytes = traversal ? traversal->memoryBytes() : 0;
+      }
+
       start = Clock::now();
-      field.emplace(prepareField(mesh, scene, source));
-      renderer.emplace(*field, *traversal, resolveParameters(scene, *field));
+      std::optional<DistributedFieldContext> context;
+      if (comm) context = DistributedFieldContext{comm, data.domain->trustedNodes, data.domain->bounds, data.domain->defaultStep};
+      field.emplace(prepareField(data.mesh, scene, data.source, context ? &*context : nullptr));
+      RenderParameters parameters = resolveParameters(scene, *field);
+      // Ranks composite premultiplied colour; the background goes on once, on rank 0.
+      if (comm) parameters.background = Vec3d::Zero();
+      if (traversal) {
+        std::optional<SampleRegion> region;
+        if (comm) region = SampleRegion{data.domain->decomposition.get(), rank};
+        renderer.emplace(*field, *traversal, parameters, region);
+      }
       report.times.pipeline += secondsSince(start);
+      if (!baseCamera) baseCamera = resolveCamera(scene, field->bounds);
     }
+
     const CameraDesc cameraDesc =
-        orbitFrames > 1 ? orbit(baseCamera, scene.frames.orbitDegrees * frame / orbitFrames) : baseCamera;
+        orbitFrames > 1 ? orbit(*baseCamera, scene.frames.orbitDegrees * frame / orbitFrames) : *baseCamera;
     const Camera camera(cameraDesc, scene.image.width, scene.image.height);
-    start = Clock::now();
+    auto start = Clock::now();
     FrameStats stats;
     image::Image img;
     {
-      ProgressLine progress(!options.quiet, frameCount > 1 ? "frame " + std::to_string(frame + 1) + "/" + std::to_string(frameCount) : "render");
-      img = renderer->render(camera, stats, [&](double f) { progress.update(f); });
+      ProgressLine progress(!options.quiet && writer,
+                            frameCount > 1 ? "frame " + std::to_string(frame + 1) + "/" + std::to_string(frameCount) : "render");
+      if (renderer) {
+        img = renderer->render(camera, stats, [&](double f) { progress.update(f); });
+      } else {
+        img = parallel::toImage(parallel::RgbaImage::transparent(camera.width(), camera.height()));
+      }
     }
     stats.seconds = secondsSince(start);
     report.times.render += stats.seconds;
@@ -217,20 +327,67 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
     report.totals.newtonFailures += stats.newtonFailures;
     report.totals.seconds += stats.seconds;
 
-    start = Clock::now();
-    const fs::path exr = framePath(scene.output, frame, frameCount);
-    writeFrame(img, exr, scene, cameraDesc);
-    report.exrFiles.push_back(exr);
-    report.times.write += secondsSince(start);
+    if (comm) {
+      start = Clock::now();
+      const parallel::KdDecomposition& kd = *data.domain->decomposition;
+      const std::vector<int> order = cameraDesc.projection == Projection::Perspective
+                                         ? kd.visibilityOrder(cameraDesc.position.cast<float>())
+                                         : kd.visibilityOrderOrthographic(camera.forward().cast<float>());
+      const std::uint64_t before = comm->bytesSent();
+      parallel::BinarySwapResult composited = parallel::binarySwap(*comm, parallel::toRgba(img), order);
+      compositeBytes += comm->bytesSent() - before;
+      if (writer) {
+        img = parallel::toImage(composited.image);
+        applyBackground(img, Vec3d(scene.optics.background[0], scene.optics.background[1], scene.optics.background[2]));
+      }
+      report.times.composite += secondsSince(start);
+    }
+
+    if (writer) {
+      start = Clock::now();
+      const fs::path exr = framePath(scene.output, frame, frameCount);
+      writeFrame(img, exr, scene, cameraDesc);
+      report.exrFiles.push_back(exr);
+      report.times.write += secondsSince(start);
+    }
+  }
+  report.times.total = secondsSince(jobStart);
+
+  const auto ranks = static_cast<std::size_t>(report.ranks);
+  report.peakResidentBytes.assign(ranks, 0);
+  report.loadBytesSent.assign(ranks, 0);
+  report.compositeBytesSent.assign(ranks, 0);
+  report.peakResidentBytes[static_cast<std::size_t>(rank)] = peakResidentBytes();
+  report.loadBytesSent[static_cast<std::size_t>(rank)] = loadBytes;
+  report.compositeBytesSent[static_cast<std::size_t>(rank)] = compositeBytes;
+  if (comm) {
+    // Global figures: phase times as the slowest rank's, counts and per-rank slots summed.
+    PhaseTimes& t = report.times;
+    std::array<double, 7> times{t.load, t.pipeline, t.bvh, t.render, t.composite, t.write, t.total};
+    comm->allreduce(times, parallel::ReduceOp::Max);
+    t = PhaseTimes{times[0], times[1], times[2], times[3], times[4], times[5], times[6]};
+    std::array<std::uint64_t, 3> counts{report.totals.traversal.intervals, report.totals.samples, report.totals.newtonFailures};
+    comm->allreduce(counts, parallel::ReduceOp::Sum);
+    report.totals.traversal.intervals = counts[0];
+    report.totals.samples = counts[1];
+    report.totals.newtonFailures = counts[2];
+    comm->allreduce(report.peakResidentBytes, parallel::ReduceOp::Sum);
+    comm->allreduce(report.loadBytesSent, parallel::ReduceOp::Sum);
+    comm->allreduce(report.compositeBytesSent, parallel::ReduceOp::Sum);
   }
 
-  if (!options.quiet) {
+  if (writer && !options.timingsPath.empty()) writeTimings(report, frameCount, options.timingsPath);
+  if (writer && !options.quiet) {
     const PhaseTimes& t = report.times;
-    const double coreSeconds = t.render * report.threads;
+    const double coreSeconds = t.render * report.threads * report.ranks;
+    const std::string ranksText = comm ? std::to_string(report.ranks) + " rank(s) x " : "";
+    char compositeText[64] = "";
+    if (comm) std::snprintf(compositeText, sizeof compositeText, "composite %.3f s, ", t.composite);
     std::fprintf(stderr,
-                 "vrf: %zu cells, %d frame(s), %d thread(s): load %.3f s, pipeline %.3f s, BVH %.3f s, render %.3f s, "
-                 "write %.3f s; %.3g intervals/s/core, %.3g samples/s/core\n",
-                 report.cells, frameCount, report.threads, t.load, t.pipeline, t.bvh, t.render, t.write,
+                 "vrf: %zu cells, %d frame(s), %s%d thread(s): load %.3f s, pipeline %.3f s, BVH %.3f s, render %.3f s, "
+                 "%swrite %.3f s; %.3g intervals/s/core, %.3g samples/s/core\n",
+                 report.cells, frameCount, ranksText.c_str(), report.threads, t.load, t.pipeline, t.bvh, t.render,
+                 compositeText, t.write,
                  coreSeconds > 0 ? double(report.totals.traversal.intervals) / coreSeconds : 0.0,
                  coreSeconds > 0 ? double(report.totals.samples) / coreSeconds : 0.0);
   }

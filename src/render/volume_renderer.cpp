@@ -2,13 +2,18 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <utility>
 
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
 #include "vrf/field/gradient.h"
 #include "vrf/field/hex_shape.h"
+#include "vrf/mesh/cell_statistics.h"
+#include "vrf/parallel/collective_failure.h"
 #include "vrf/render/inverse_trilinear.h"
 
 namespace vrf::render {
@@ -21,7 +26,8 @@ using orientation::OrientationState;
 constexpr double kContiguityTolerance = 1e-7;
 
 /// The scalar of scalar mode at every node: a component, or the magnitude, of a point array.
-void extractScalar(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source, PreparedField& out) {
+void extractScalar(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source,
+                   const DistributedFieldContext* context, PreparedField& out) {
   const TransferFunctionSettings& tf = scene.transferFunction;
   const mesh::DataArray* array = nullptr;
   if (tf.array.empty()) {
@@ -53,76 +59,98 @@ void extractScalar(const mesh::HexMesh& mesh, const SceneDesc& scene, const std:
     }
   }
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (float v : out.scalar)
+  for (std::size_t n = 0; n < out.scalar.size(); ++n) {
+    const float v = out.scalar[n];
+    if (context && context->trustedNodes[n] == 0) continue;
     if (std::isfinite(v)) {
       lo = std::min(lo, double(v));
       hi = std::max(hi, double(v));
     }
-  out.scalarMin = lo <= hi ? lo : 0.0;
-  out.scalarMax = lo <= hi ? hi : 1.0;
+  }
+  out.scalarMin = lo;
+  out.scalarMax = hi;
 }
 
 }  // namespace
 
-PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source) {
+PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source,
+                           const DistributedFieldContext* context) {
   PreparedField out;
   out.mesh = &mesh;
-  if (scene.model == VisualModel::Scalar) {
-    extractScalar(mesh, scene, source, out);
-    return out;
+  if (context) {
+    if (context->trustedNodes.size() != mesh.nodeCount())
+      throw InternalError("prepareField: trusted-node mask does not match the mesh");
+    out.bounds = context->bounds;
+    out.defaultStep = context->defaultStep;
+  } else {
+    const mesh::CellStatistics statistics = mesh::measureCells(mesh);
+    out.bounds = mesh.bounds();
+    out.defaultStep = statistics.defaultStep();
   }
-  field::GradientOptions options;
-  options.source = source;
-  options.velocityArray = scene.input.velocityArray;
-  options.gradientArray = scene.input.gradientArray;
-  out.velocity = &field::findVelocity(mesh, options);
-  out.gradient = field::computeVelocityGradient(mesh, options).gradient;
-
   orientation::OrientationConfig config;
   config.method = scene.model == VisualModel::Eigen ? orientation::Method::Eigen : orientation::Method::Tensor;
   config.placement = scene.placement == Placement::Node ? orientation::Placement::Node : orientation::Placement::Sample;
   config.tensor.epsU = scene.optics.epsilonU;
   config.eigen.epsJ = scene.optics.epsilonJ;
   config.eigen.tau = scene.optics.tau;
+  orientation::ReferenceScales scales;
+
+  // Local work first. A distributed run agrees on failures (a missing array fails on every rank
+  // alike) before the reductions, so the message is printed once and no rank waits forever.
+  std::exception_ptr failure;
+  try {
+    if (scene.model == VisualModel::Scalar) {
+      extractScalar(mesh, scene, source, context, out);
+    } else {
+      field::GradientOptions options;
+      options.source = source;
+      options.velocityArray = scene.input.velocityArray;
+      options.gradientArray = scene.input.gradientArray;
+      out.velocity = &field::findVelocity(mesh, options);
+      out.gradient = field::computeVelocityGradient(mesh, options).gradient;
+      scales = orientation::measureScales(out.gradient, out.velocity,
+                                          context ? context->trustedNodes : std::span<const std::uint8_t>{});
+    }
+  } catch (...) {
+    if (!context) throw;
+    failure = std::current_exception();
+  }
+  if (context) parallel::agreeOnFailure(*context->communicator, failure);
+
+  if (scene.model == VisualModel::Scalar) {
+    double lo = out.scalarMin, hi = out.scalarMax;
+    if (context) {
+      lo = context->communicator->allreduce(lo, parallel::ReduceOp::Min);
+      hi = context->communicator->allreduce(hi, parallel::ReduceOp::Max);
+    }
+    out.scalarMin = lo <= hi ? lo : 0.0;
+    out.scalarMax = lo <= hi ? hi : 1.0;
+    return out;
+  }
+  if (context) {
+    // Maxima over the trusted nodes of all ranks: exactly the one-process scales.
+    std::array<double, 3> maxima{scales.uMax, scales.nMax, scales.sMax};
+    context->communicator->allreduce(maxima, parallel::ReduceOp::Max);
+    scales.uMax = maxima[0];
+    scales.nMax = maxima[1];
+    scales.sMax = maxima[2];
+  }
   orientation::ScaleOverrides overrides;
   if (scene.optics.alignmentShear >= 0.0) overrides.s0 = scene.optics.alignmentShear;
-  out.orientation = orientation::calibrate(config, orientation::measureScales(out.gradient, out.velocity), overrides);
+  out.orientation = orientation::calibrate(config, scales, overrides);
   if (config.placement == orientation::Placement::Node)
     out.nodeStates = orientation::computeNodeStates(out.orientation, out.gradient, out.velocity);
   return out;
 }
 
-double defaultStep(const mesh::HexMesh& mesh) {
-  if (mesh.cells.empty()) return 1.0;
-  const std::size_t stride = std::max<std::size_t>(1, mesh.cells.size() / 100000);
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (std::size_t c = 0; c < mesh.cells.size(); c += stride) {
-    const mesh::Hex& h = mesh.cells[c];
-    double shortest = std::numeric_limits<double>::infinity();
-    for (int corner = 0; corner < 8; ++corner)
-      for (int axis = 0; axis < 3; ++axis) {
-        const int other = field::kHexEdgeNeighbour[static_cast<std::size_t>(corner)][static_cast<std::size_t>(axis)];
-        if (other < corner) continue;
-        const double edge = (mesh.points[h[static_cast<std::size_t>(other)]] - mesh.points[h[static_cast<std::size_t>(corner)]])
-                                .cast<double>().norm();
-        if (edge > 0.0) shortest = std::min(shortest, edge);
-      }
-    if (std::isfinite(shortest)) {
-      sum += shortest;
-      ++count;
-    }
-  }
-  return count > 0 ? 0.5 * sum / static_cast<double>(count) : 1.0;
-}
+double defaultStep(const mesh::HexMesh& mesh) { return mesh::measureCells(mesh).defaultStep(); }
 
 RenderParameters resolveParameters(const SceneDesc& scene, const PreparedField& field) {
   RenderParameters p;
-  const mesh::HexMesh& mesh = *field.mesh;
   p.model = scene.model;
   p.preset = scene.preset;
-  p.step = scene.sampling.step > 0.0 ? scene.sampling.step : defaultStep(mesh);
-  const Bounds3f bounds = mesh.bounds();
+  p.step = scene.sampling.step > 0.0 ? scene.sampling.step : field.defaultStep;
+  const Bounds3f& bounds = field.bounds;
   const Vec3d extent = bounds.empty() ? Vec3d::Ones() : Vec3d((bounds.upper - bounds.lower).cast<double>());
   // Default: optical depth 10 across an eighth of the thinnest extent, the "turbid Kalliroscope"
   // look of vrf-model.md §3.3 (sigma0·d = 10 for a Taylor–Couette gap d of 1/8 of the height).
@@ -145,7 +173,7 @@ RenderParameters resolveParameters(const SceneDesc& scene, const PreparedField& 
   p.sampleCountChannel = scene.image.sampleCountChannel;
   if (scene.model == VisualModel::Scalar) {
     const TransferFunctionSettings& tf = scene.transferFunction;
-    const double unit = tf.unitDistance > 0.0 ? tf.unitDistance : 2.0 * defaultStep(mesh);
+    const double unit = tf.unitDistance > 0.0 ? tf.unitDistance : 2.0 * field.defaultStep;
     auto colors = tf.colors;
     auto opacities = tf.opacities;
     if (colors.empty()) colors = {{field.scalarMin, 0, 0, 0}, {field.scalarMax, 1, 1, 1}};
@@ -156,10 +184,42 @@ RenderParameters resolveParameters(const SceneDesc& scene, const PreparedField& 
 }
 
 VolumeRenderer::VolumeRenderer(const PreparedField& field, const accel::CellTraversal& traversal,
-                               RenderParameters parameters)
-    : field_(field), traversal_(traversal), parameters_(std::move(parameters)) {
+                               RenderParameters parameters, std::optional<SampleRegion> region)
+    : field_(field), traversal_(traversal), parameters_(std::move(parameters)), region_(region) {
   if (!(parameters_.step > 0.0)) throwInputError("scene", "sampling.step", "must be positive");
+  if (region_) {
+    if (!region_->decomposition || region_->block < 0 || region_->block >= region_->decomposition->blockCount())
+      throw InternalError("VolumeRenderer: bad sample region");
+    regionBox_ = region_->decomposition->boxes()[static_cast<std::size_t>(region_->block)];
+    // Grow by a hair so that rounding in the clip never drops a sample the block owns; ownership
+    // itself is decided per sample by the decomposition's own rule.
+    const Vec3f extent = field_.bounds.empty() ? Vec3f::Ones() : Vec3f(field_.bounds.upper - field_.bounds.lower);
+    const Vec3f hair = Vec3f::Constant(1e-5f * std::max(extent.maxCoeff(), 1e-30f));
+    regionBox_.lower -= hair;
+    regionBox_.upper += hair;
+  }
 }
+
+namespace {
+
+/// The parameter range [t0, t1] of the ray inside `box` (slab test); t0 > t1 when it misses.
+std::pair<double, double> clipToBox(const Vec3d& origin, const Vec3d& direction, const Bounds3f& box) {
+  double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 3; ++axis) {
+    const double lo = box.lower[axis], hi = box.upper[axis];
+    if (direction[axis] == 0.0) {
+      if (origin[axis] < lo || origin[axis] > hi) return {1.0, 0.0};
+      continue;
+    }
+    double a = (lo - origin[axis]) / direction[axis], b = (hi - origin[axis]) / direction[axis];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return {t0, t1};
+}
+
+}  // namespace
 
 namespace {
 
@@ -193,6 +253,18 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   const double ds = p.step;
 
   RayResult result;
+  // A rank evaluates only the samples of its block: the ray's stretch inside the block's box.
+  double ownedBegin = -std::numeric_limits<double>::infinity(), ownedEnd = std::numeric_limits<double>::infinity();
+  if (region_) {
+    std::tie(ownedBegin, ownedEnd) = clipToBox(cameraRay.origin, cameraRay.direction, regionBox_);
+    if (ownedBegin > ownedEnd || ownedEnd < 0.0) return result;
+  }
+  const auto owned = [&](double t) {
+    if (!region_) return true;
+    if (t < ownedBegin || t > ownedEnd) return false;
+    const Vec3f point = (cameraRay.origin + t * cameraRay.direction).cast<float>();
+    return region_->decomposition->locate(point) == region_->block;
+  };
   double transmittance = 1.0;  // 1 - alpha, kept separately for accuracy near opaque
   double stretchStart = -std::numeric_limits<double>::infinity();
   double lastOut = -std::numeric_limits<double>::infinity();
@@ -285,6 +357,15 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
     bool predicted = false;
     for (; (k + 0.5) * ds < interval.tOut; k += 1.0) {
       const double t = (k + 0.5) * ds;
+      if (!owned(t)) {
+        // Another rank evaluates this sample; it still bounds the segments of this rank's
+        // neighbouring samples, exactly as in one process.
+        if (pending && !resolvePending(t - 0.5 * ds)) return false;
+        sampleInStretch = true;
+        predicted = false;
+        xi = Vec3d::Constant(0.5);
+        continue;
+      }
       // Predict from the previous sample of this cell (one free Newton step along the ray).
       if (predicted) xi = (xi + inverse * stepVector).cwiseMax(0.0).cwiseMin(1.0);
       predicted = map.solve(cameraRay.origin + t * cameraRay.direction, xi, &inverse) > 0;

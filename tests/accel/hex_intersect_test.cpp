@@ -75,16 +75,20 @@ TEST(HexIntersect, RayThroughCubeEntersBottomLeavesTop) {
   EXPECT_DOUBLE_EQ(out[0].length(), 1.0);
 }
 
-TEST(HexIntersect, SplitDiagonalGoesThroughLowestKey) {
-  // Number the shared face's nodes so that its lowest id is the node at (1, 1, 0).
-  const mesh::HexMesh m = twoCubes({5, 6, 7, 8, 0, 9, 10, 11, 1, 2, 3, 4});
-  const CellGeometry g(m);
-  // Face 1 (x+) of cell 0 is nodes 1,2,6,5 = (1,0,0),(1,1,0),(1,1,1),(1,0,1); lowest key is
-  // local node 2 at (1,1,0), so both triangles contain local nodes 2 and 5 (the diagonal).
-  for (unsigned which = 0; which < 2; ++which) {
-    const SortedTriangle t = g.triangle(0, 1, which);
-    EXPECT_EQ(t.a, 2);  // key order: the lowest first
-    EXPECT_TRUE(t.b == 5 || t.c == 5);
+TEST(HexIntersect, SplitDiagonalGoesThroughFirstNodeByPositionWhateverTheNumbering) {
+  // Face 1 (x+) of cell 0 is local nodes 1,2,6,5 = (1,0,0),(1,1,0),(1,1,1),(1,0,1); the first by
+  // position (x, then y, then z) is local node 1 at (1,0,0), so both triangles contain local
+  // nodes 1 and 6 (the diagonal), for any global numbering of the nodes.
+  for (const auto& numbering : {std::array<mesh::NodeId, 12>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11},
+                                std::array<mesh::NodeId, 12>{5, 6, 7, 8, 0, 9, 10, 11, 1, 2, 3, 4},
+                                std::array<mesh::NodeId, 12>{11, 3, 7, 1, 9, 0, 5, 10, 2, 8, 4, 6}}) {
+    const mesh::HexMesh m = twoCubes(numbering);
+    const CellGeometry g(m);
+    for (unsigned which = 0; which < 2; ++which) {
+      const SortedTriangle t = g.triangle(0, 1, which);
+      EXPECT_EQ(t.a, 1);  // node order: the first by position first
+      EXPECT_TRUE(t.b == 6 || t.c == 6);
+    }
   }
 }
 

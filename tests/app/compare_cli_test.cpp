@@ -12,6 +12,7 @@
 #include "vrf/image/exr.h"
 #include "vrf/image/png.h"
 #include "vrf/image/preview.h"
+#include "vrf/image/tiff.h"
 
 namespace vrf {
 namespace {
@@ -153,6 +154,58 @@ TEST_F(CompareCli, WritesAHeatMap) {
   EXPECT_EQ(map.at(5, 3, 2), 37.0f / 255.0f);
   EXPECT_EQ(map.at(0, 0, 0), 68.0f / 255.0f);  // no difference: bottom of the ramp
   EXPECT_EQ(map.at(0, 0, 2), 84.0f / 255.0f);
+}
+
+TEST_F(CompareCli, FloatTiffIsLinearLikeExr) {
+  // A float TIFF (how tools/paraview_render.py hands over ParaView's linear framebuffer) against
+  // an EXR: both linear, so a constant offset of 1/64 gives RMSE 1/64, PSNR 20 log10(64) dB.
+  const std::string a = exr("a.exr", 24, 16, 0.0f);
+  image::Image b = image::readExr(exr("b.exr", 24, 16, 1.0f / 64.0f));
+  image::TiffWriteOptions options;
+  options.bitsPerSample = 32;
+  image::writeTiff(b, path("b.tif"), options);  // RGB only: alpha 1, as the EXR's
+  const auto r = runVrf({"compare", a, path("b.tif"), "--space", "linear", "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = json(r);
+  EXPECT_EQ(j["b"]["format"], "tiff");
+  EXPECT_EQ(j["a"]["format"], "exr");
+  EXPECT_EQ(j["rmse"].get<double>(), 1.0 / 64.0);
+  EXPECT_NEAR(j["psnr"].get<double>(), 20.0 * std::log10(64.0), 1e-12);
+  EXPECT_EQ(j["pixels_over_threshold"], 24 * 16);
+  // The same file against the EXR it was made from: identical in either space.
+  const auto same = json(runVrf({"compare", path("b.exr"), path("b.tif"), "--json"}));
+  EXPECT_EQ(same["rmse"], 0.0);
+  EXPECT_TRUE(same["psnr"].is_null());
+}
+
+TEST_F(CompareCli, EightBitTiffIsDisplayCodesLikePng) {
+  // Black opaque EXR against an 8/16-bit TIFF that is black except every fourth row white, in
+  // display space: MSE = 1/4, so RMSE = 1/2 and PSNR = 10 log10(4) dB, whatever the bit depth.
+  image::Image black(20, 12);
+  black.fill(3, 1.0f);
+  image::writeExr(black, path("black.exr"));
+  image::Image shot(20, 12, {"R", "G", "B"});
+  for (int y = 0; y < 12; ++y)
+    for (int x = 0; x < 20; ++x)
+      for (int c = 0; c < 3; ++c) shot.at(x, y, c) = y % 4 == 0 ? 1.0f : 0.0f;
+  for (const int bits : {8, 16}) {
+    image::TiffWriteOptions options;
+    options.bitsPerSample = bits;
+    image::writeTiff(shot, path("shot.tif"), options);
+    const auto r = runVrf({"compare", path("black.exr"), path("shot.tif"), "--json"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = json(r);
+    EXPECT_EQ(j["rmse"].get<double>(), 0.5) << bits;
+    EXPECT_NEAR(j["psnr"].get<double>(), 10.0 * std::log10(4.0), 1e-12) << bits;
+    EXPECT_EQ(j["max_abs_difference"].get<double>(), 1.0);
+    EXPECT_EQ(j["pixels_over_threshold"], 20 * 3);
+  }
+  // A corrupt TIFF is a one-line error, exit 1.
+  std::ofstream(path("bad.tif"), std::ios::binary) << std::string("II*\0\x08\0\0\0\xff\xff", 10);
+  const auto bad = runVrf({"compare", path("black.exr"), path("bad.tif")});
+  EXPECT_EQ(bad.exitCode, 1);
+  EXPECT_TRUE(isOneLine(bad.err)) << bad.err;
+  EXPECT_NE(bad.err.find("bad.tif: "), std::string::npos) << bad.err;
 }
 
 TEST_F(CompareCli, CameraConvertVisItToParaViewAndBack) {

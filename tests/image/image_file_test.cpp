@@ -40,7 +40,7 @@ TEST(ImageFile, RecognisesFormatsByContentNotExtension) {
     readImageFile(dir / "frame.txt");
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "frame.txt").string() + ": unknown image format (expected EXR, PNG or binary PPM)");
+    EXPECT_EQ(std::string(e.what()), (dir / "frame.txt").string() + ": unknown image format (expected EXR, PNG, TIFF or binary PPM)");
   }
   fs::remove_all(dir);
 }

@@ -323,7 +323,7 @@ TEST(VtkLegacyReader, BinaryBitArrayAndStringArraysAreHandled) {
   f.text("POINT_DATA 8\nFIELD attributes 2\nmask 1 8 bit\n").values<std::uint8_t>({0b10100001}).text("\n");
   // A string array: one-byte length headers (top bits 11) then the bytes.
   f.text("names 1 8 string\n");
-  for (int i = 0; i < 8; ++i) f.values<std::uint8_t>({0xc0 | 2}).text("n" + std::to_string(i));
+  for (int i = 0; i < 8; ++i) f.values<std::uint8_t>({0xc0 | 2}).text(std::string(1, 'n') + char('0' + i));
   f.text("\n");
   const mesh::HexMesh m = parse(f.bytes());
   const mesh::DataArray* mask = m.pointData.find("mask");

@@ -115,3 +115,25 @@ TEST(LocalCommunicator, RejectsBadPeersAndTags) {
 
 }  // namespace
 }  // namespace vrf::parallel
+
+TEST(LocalCommunicator, AllToAllDeliversEveryPersonalisedBufferForAnyRankCount) {
+  for (int size = 1; size <= 7; ++size) {
+    vrf::parallel::LocalGroup::run(size, [size](vrf::parallel::Communicator& comm) {
+      // Rank r sends to d a buffer of r + d bytes, each holding 16 r + d.
+      std::vector<std::vector<std::byte>> outgoing(static_cast<std::size_t>(size));
+      for (int d = 0; d < size; ++d)
+        outgoing[static_cast<std::size_t>(d)].assign(static_cast<std::size_t>(comm.rank() + d),
+                                                     std::byte(16 * comm.rank() + d));
+      const auto incoming = comm.alltoall(std::move(outgoing), 7);
+      ASSERT_EQ(incoming.size(), static_cast<std::size_t>(size));
+      for (int s = 0; s < size; ++s) {
+        const auto& buffer = incoming[static_cast<std::size_t>(s)];
+        ASSERT_EQ(buffer.size(), static_cast<std::size_t>(s + comm.rank()));
+        for (std::byte b : buffer) EXPECT_EQ(b, std::byte(16 * s + comm.rank()));
+      }
+      const std::byte mine[1] = {std::byte(comm.rank())};
+      const auto gathered = comm.allgather(mine, 8);
+      for (int s = 0; s < size; ++s) EXPECT_EQ(gathered[static_cast<std::size_t>(s)].at(0), std::byte(s));
+    });
+  }
+}

@@ -70,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(
                       R"({"input": {"generator": "abc", "resolution": [12, 12, 12]}, "model": "scalar",
                           "transfer_function": {"opacities": [[0, 0], [3, 0.4]], "unit_distance": 0.5}})",
                       2e-4}),
-    [](const ::testing::TestParamInfo<ReferenceCase>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<ReferenceCase>& instance) { return std::string(instance.param.name); });
 
 }  // namespace
 }  // namespace vrf::render

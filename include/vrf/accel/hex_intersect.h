@@ -4,10 +4,11 @@
 /// Faces. A hex has six faces, numbered as VTK's vtkHexahedron does (kHexFaces below): 0 = x-, 1 =
 /// x+, 2 = y-, 3 = y+, 4 = z-, 5 = z+ in parametric terms, each listed counter-clockwise seen from
 /// outside the cell. A face is in general a non-planar bilinear quad, so it is split into two
-/// triangles along the diagonal through its node with the lowest key (the global node id when the
-/// mesh has globalNodeIds, else the node index). The key does not depend on which cell looks at
-/// the face, so the two cells sharing a face split it identically, and the union of all cells is a
-/// closed polyhedral complex with no gaps or overlaps.
+/// triangles along the diagonal through its first node in the node order: by position (x, then y,
+/// then z; ties, only in degenerate cells, by global node id or index). The order depends neither
+/// on which cell looks at the face nor on the node numbering, so the two cells sharing a face
+/// split it identically, in one process and on every rank of a distributed run, and the union of
+/// all cells is a closed polyhedral complex with no gaps or overlaps.
 ///
 /// Triangles. A ray is tested against a triangle with the Woop-Benthin-Wald watertight scheme: the
 /// ray is sheared to the +z axis once (ShearedRay), every vertex is sheared on its own
@@ -16,7 +17,7 @@
 /// sign (a floating-point filter with an error-free fallback). So of two triangles sharing an edge
 /// the ray hits at least one, and a point strictly on one side of the edge is in exactly one: no
 /// ray falls through a crack nor is counted twice, through edges and vertices included. The
-/// vertices of every triangle are put in key order before the test, so both cells sharing a
+/// vertices of every triangle are put in node order before the test, so both cells sharing a
 /// triangle compute a bitwise identical t; the orientation (entering/exiting this cell) comes from
 /// the sign of the determinant and the parity of that reordering.
 ///

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -52,11 +53,17 @@ class Dataset {
 
   /// The whole dataset in memory (float32 storage; sourceType records the precision).
   mesh::HexMesh toMesh() const;
+  /// Cells [cellBegin, cellEnd) and only the nodes they use (ascending global id), with the
+  /// global node ids in `globalNodeIds`: the part one MPI rank generates, in memory
+  /// proportional to the part. Point values equal those of toMesh() bit for bit.
+  mesh::HexMesh toMeshPart(std::uint64_t cellBegin, std::uint64_t cellEnd) const;
 
   /// Streaming description for io::writeVtu; the callbacks reference *this.
   io::VtuGrid describe() const;
 
  private:
+  /// Positions and fields of the nodes `nodeIds`, in that order.
+  void fillNodes(std::span<const std::uint64_t> nodeIds, mesh::HexMesh& mesh) const;
   GenerateOptions options_;
   std::unique_ptr<Flow> flow_;
   std::unique_ptr<MeshShape> shape_;

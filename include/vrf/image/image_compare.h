@@ -22,8 +22,8 @@ namespace vrf::image {
 
 /// How the samples of an image as read are stored.
 enum class SampleEncoding {
-  LinearPremultiplied,  ///< EXR: linear light, colour premultiplied by alpha.
-  DisplayStraight,      ///< PNG, PPM: sRGB-encoded codes / max, straight (unassociated) alpha.
+  LinearPremultiplied,  ///< EXR, float TIFF: linear light, colour premultiplied by alpha.
+  DisplayStraight,      ///< PNG, PPM, 8/16-bit TIFF: sRGB-encoded codes / max, straight (unassociated) alpha.
 };
 
 /// The space both images are compared in.
@@ -40,8 +40,8 @@ enum class AlphaMode {
   CompositeBlack,  ///< Compare R, G, B composited over black (= premultiplied colour); drop A.
 };
 
-/// The encoding of the image file at `path`, from its first bytes: EXR is LinearPremultiplied,
-/// anything else DisplayStraight. InputError when the file cannot be opened.
+/// The encoding of the image file at `path`, from its first bytes: EXR and 32-bit float TIFF are
+/// LinearPremultiplied, anything else (PNG, PPM, 8/16-bit TIFF) DisplayStraight. InputError when the file cannot be opened.
 SampleEncoding fileSampleEncoding(const std::filesystem::path& path);
 
 /// The exact inverse of linearToSrgb on [0, 1] (input clamped; NaN -> 0).

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -57,8 +58,12 @@ struct ReferenceScales {
   double sMax = 0.0;  ///< max |J_dev|_F (eigen eps_J reference).
 };
 
-/// Measures the scales over all nodes; `velocity` may be null (then uMax = nMax = 0).
-ReferenceScales measureScales(const mesh::DataArray& gradient, const mesh::DataArray* velocity);
+/// Measures the scales over all nodes, or over the nodes n with nodeMask[n] != 0 when a mask is
+/// given (a rank of a distributed run measures only the nodes whose gradient it knows exactly;
+/// the maxima of all ranks then give the serial scales). `velocity` may be null (then
+/// uMax = nMax = 0).
+ReferenceScales measureScales(const mesh::DataArray& gradient, const mesh::DataArray* velocity,
+                              std::span<const std::uint8_t> nodeMask = {});
 
 /// User-set values that replace the data-derived defaults.
 struct ScaleOverrides {

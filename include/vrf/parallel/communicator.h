@@ -51,6 +51,18 @@ class Communicator {
   /// deadlock two blocking sends could cause.
   std::vector<std::byte> exchange(int partner, int tag, std::span<const std::byte> data);
 
+  /// Sends `data` to `destination` and receives the message `source` sends with the same tag,
+  /// deadlock-free when every rank of a ring does the same (the step of an all-to-all).
+  std::vector<std::byte> shift(int destination, int source, int tag, std::span<const std::byte> data);
+
+  /// Every rank's `data`, indexed by rank, on every rank. Collective; uses tag `tag`.
+  std::vector<std::vector<std::byte>> allgather(std::span<const std::byte> data, int tag);
+
+  /// Personalised all-to-all: outgoing[r] goes to rank r (outgoing has size() entries; this
+  /// rank's own entry is moved through unchanged); returns what each rank sent here, indexed by
+  /// source. Collective; P - 1 shift rounds with tag `tag`.
+  std::vector<std::vector<std::byte>> alltoall(std::vector<std::vector<std::byte>> outgoing, int tag);
+
   /// Sends floats (as their bytes).
   void sendFloats(int destination, int tag, std::span<const float> data);
   /// Receives exactly out.size() floats into `out`; InternalError when the message length differs.
@@ -89,9 +101,11 @@ class Communicator {
   virtual void sendBytes(int destination, int tag, std::span<const std::byte> data) = 0;
   /// Backend receive; arguments are already checked.
   virtual std::vector<std::byte> receiveBytes(int source, int tag) = 0;
-  /// Backend exchange; the default sends then receives, right for buffered backends only.
-  virtual std::vector<std::byte> exchangeBytes(int partner, int tag,
-                                               std::span<const std::byte> data);
+  /// Backend shift: sends `data` to `destination` and receives the next message from `source`
+  /// (both may be the same partner). The default sends then receives, right for buffered
+  /// backends only.
+  virtual std::vector<std::byte> shiftBytes(int destination, int source, int tag,
+                                            std::span<const std::byte> data);
 
  private:
   void checkPeer(int peer, int tag, const char* what) const;

@@ -47,8 +47,8 @@ class MpiCommunicator final : public Communicator {
  protected:
   void sendBytes(int destination, int tag, std::span<const std::byte> data) override;
   std::vector<std::byte> receiveBytes(int source, int tag) override;
-  std::vector<std::byte> exchangeBytes(int partner, int tag,
-                                       std::span<const std::byte> data) override;
+  std::vector<std::byte> shiftBytes(int destination, int source, int tag,
+                                    std::span<const std::byte> data) override;
 
  private:
   struct Impl;
@@ -56,6 +56,18 @@ class MpiCommunicator final : public Communicator {
   int rank_ = 0;
   int size_ = 1;
 };
+
+/// True when this process was started by an MPI launcher (mpirun/mpiexec of Open MPI, MPICH or
+/// a PMIx runtime), read from the launcher's environment, so `vrf render` can go distributed
+/// without a flag and without initialising MPI in plain runs.
+bool launchedByMpiRun();
+
+/// This process's rank as the launcher's environment gives it (0 when not launched by one):
+/// lets errors found before MPI starts be printed by rank 0 only.
+int launcherRank();
+
+/// The number of ranks the launcher's environment gives (1 when not launched by one).
+int launcherSize();
 
 /// Runs body(communicator) inside an MPI session and returns its exit code. An exception that
 /// escapes `body` on any rank aborts all ranks (exit code 1 for InputError, 2 otherwise) through

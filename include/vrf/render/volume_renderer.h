@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "vrf/accel/cell_traversal.h"
@@ -21,6 +22,8 @@
 #include "vrf/mesh/hex_mesh.h"
 #include "vrf/orientation/orientation_model.h"
 #include "vrf/orientation/orientation_state.h"
+#include "vrf/parallel/communicator.h"
+#include "vrf/parallel/kd_decomposition.h"
 #include "vrf/render/camera.h"
 #include "vrf/render/scene.h"
 #include "vrf/render/transfer_function.h"
@@ -37,11 +40,26 @@ struct PreparedField {
   std::vector<float> scalar;                     ///< Per-node value (scalar mode only).
   double scalarMin = 0.0, scalarMax = 0.0;       ///< Finite range of `scalar`.
   std::string scalarName;
+  Bounds3f bounds;           ///< Bounds of the whole mesh (all ranks together).
+  double defaultStep = 1.0;  ///< mesh::CellStatistics::defaultStep() of the whole mesh.
+};
+
+/// What a rank of a distributed run knows beyond its own part of the mesh: which of its nodes
+/// carry exact (serial) gradients, and the whole mesh's bounds and default step. The calibration
+/// scales and the scalar range are reduced over `communicator` from the trusted nodes only, so
+/// every rank gets the one-process values.
+struct DistributedFieldContext {
+  parallel::Communicator* communicator = nullptr;
+  std::span<const std::uint8_t> trustedNodes;  ///< 1 per node of the local mesh whose data is exact.
+  Bounds3f bounds;
+  double defaultStep = 1.0;
 };
 
 /// Computes the gradient, calibrates the orientation model and extracts the scalar of the scene's
-/// model. `source` names the data in errors (missing arrays).
-PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source);
+/// model. `source` names the data in errors (missing arrays). With a context, the mesh is one
+/// rank's part and the data-dependent scales are global reductions.
+PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source,
+                           const DistributedFieldContext* context = nullptr);
 
 /// Every number the per-sample loop needs, resolved from the scene and the data (defaults that
 /// depend on the mesh, such as the step, are filled in here).
@@ -66,8 +84,17 @@ struct RenderParameters {
 };
 
 /// Half the mean over cells of each cell's shortest edge: the default sample spacing (at least
-/// two samples across the thinnest dimension of a typical cell). Uses at most ~1e5 cells.
+/// two samples across the thinnest dimension of a typical cell).
 double defaultStep(const mesh::HexMesh& mesh);
+
+/// The samples one rank of a distributed run evaluates: those whose point the k-d decomposition
+/// locates in block `block`. Every lattice point has exactly one owner, so the rank images
+/// composite to the one-process image; rays that miss the block's box are not traced at all
+/// (the block's screen footprint is all that costs).
+struct SampleRegion {
+  const parallel::KdDecomposition* decomposition = nullptr;
+  int block = 0;
+};
 
 /// Resolves the parameters: explicit scene values, else data-dependent defaults.
 RenderParameters resolveParameters(const SceneDesc& scene, const PreparedField& field);
@@ -93,7 +120,9 @@ struct FrameStats {
 /// gives the bitwise same image for any thread count.
 class VolumeRenderer {
  public:
-  VolumeRenderer(const PreparedField& field, const accel::CellTraversal& traversal, RenderParameters parameters);
+  /// With a region, only the region's samples are evaluated (a rank of a distributed run).
+  VolumeRenderer(const PreparedField& field, const accel::CellTraversal& traversal, RenderParameters parameters,
+                 std::optional<SampleRegion> region = std::nullopt);
 
   /// Integrates one ray (exposed for tests).
   RayResult traceRay(const CameraRay& ray, accel::TraversalStats& stats) const;
@@ -109,6 +138,8 @@ class VolumeRenderer {
   const PreparedField& field_;
   const accel::CellTraversal& traversal_;
   RenderParameters parameters_;
+  std::optional<SampleRegion> region_;
+  Bounds3f regionBox_;  ///< The region's box, grown by a hair, for the per-ray clip.
 };
 
 /// Tile edge in pixels: the unit of parallel work.
