@@ -17,7 +17,12 @@ ctest --preset release
 # every corpus file), the image codecs and the geometry kernels, rebuilt with ASan + UBSan.
 cmake --preset asan >/dev/null
 asan_tests=()
-for f in tests/io/*_test.cpp tests/mesh/*_test.cpp tests/image/*_test.cpp tests/app/*_test.cpp tests/accel/*_test.cpp; do
+# The distributed-render CLI test is left to the Release run: it starts vrf under mpirun, whose
+# runtime LeakSanitizer reports as leaking; the same loading code (cell packing, node merging)
+# runs under the sanitizers in-process through domain_partition_test.
+for f in tests/io/*_test.cpp tests/mesh/*_test.cpp tests/image/*_test.cpp tests/app/*_test.cpp tests/accel/*_test.cpp \
+         tests/render/domain_partition_test.cpp; do
+  [ "$(basename "$f" .cpp)" = distributed_render_test ] && continue
   asan_tests+=("$(basename "$f" .cpp)")
 done
 cmake --build --preset asan -j "$(nproc)" --target vrf "${asan_tests[@]}"
