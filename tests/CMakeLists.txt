@@ -37,6 +37,17 @@ foreach(np 1 2 3 4 5 8)
                        ENVIRONMENT "${vrf_mpi_test_env}")
 endforeach()
 # Fault injection: rank np-1 throws; every rank must end non-zero, the message printed once.
+# Chunked MPI messages: 100-byte chunks (messages of any length) and 16-byte chunks (every
+# message a whole number of chunks, so each ends with an empty one).
+foreach(case "3;100" "4;16")
+  list(GET case 0 np)
+  list(GET case 1 chunk)
+  add_test(NAME mpi_binary_swap_chunked_np${np}
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
+                   $<TARGET_FILE:mpi_binary_swap> ${MPIEXEC_POSTFLAGS} --chunk ${chunk})
+  set_tests_properties(mpi_binary_swap_chunked_np${np} PROPERTIES PROCESSORS ${np} TIMEOUT 60 LABELS mpi
+                       ENVIRONMENT "${vrf_mpi_test_env}")
+endforeach()
 foreach(np 1 3)
   math(EXPR fail "${np} - 1")
   add_test(NAME mpi_binary_swap_abort_np${np}

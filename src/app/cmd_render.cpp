@@ -48,7 +48,9 @@ void runRender(const RenderOptions& o) {
     throwInputError("vrf render", "", "give a scene file, --input FILE or --default-scene");
   }
   std::vector<std::string> overrides;
-  if (!o.scene.empty() && !o.input.empty()) overrides.push_back("input=" + nlohmann::json(o.input).dump());
+  // A path typed on the command line means the current directory, not the scene file's.
+  if (!o.scene.empty() && !o.input.empty())
+    overrides.push_back("input=" + nlohmann::json(std::filesystem::absolute(o.input).string()).dump());
   if (!o.output.empty()) overrides.push_back("output=" + nlohmann::json(o.output).dump());
   if (o.threads >= 0) overrides.push_back("threads=" + std::to_string(o.threads));
   overrides.insert(overrides.end(), o.sets.begin(), o.sets.end());

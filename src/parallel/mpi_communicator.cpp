@@ -45,6 +45,12 @@ const void* sendPointer(std::span<const std::byte> data) {
 
 struct MpiCommunicator::Impl {
   MPI_Comm comm = MPI_COMM_NULL;
+  std::size_t maxChunk = std::size_t{1} << 30;  ///< Bytes per MPI message (1 GiB; tests lower it).
+
+  /// `data` cut into MPI messages (see sendBytes).
+  std::vector<std::span<const std::byte>> chunks(std::span<const std::byte> data) const;
+  /// Receives one whole message, reassembling its chunks.
+  std::vector<std::byte> receiveMessage(int source, int tag) const;
 
   /// Receives the message `status` describes (after a probe).
   std::vector<std::byte> receiveProbed(int source, int tag, MPI_Status& status) const {
@@ -92,30 +98,63 @@ MpiCommunicator::~MpiCommunicator() {
   if (!finalized && impl_->comm != MPI_COMM_NULL) MPI_Comm_free(&impl_->comm);
 }
 
+// Messages of any length: MPI counts are ints, so a message is sent as chunks of exactly
+// maxChunk bytes followed by one shorter chunk (possibly empty). A message shorter than maxChunk
+// is therefore one MPI message, and a receiver that gets a chunk of exactly maxChunk bytes knows
+// more follow; MPI keeps the chunks of one (source, destination, tag) stream in order.
+
+std::vector<std::span<const std::byte>> MpiCommunicator::Impl::chunks(std::span<const std::byte> data) const {
+  std::vector<std::span<const std::byte>> out;
+  std::size_t offset = 0;
+  while (data.size() - offset >= maxChunk) {
+    out.push_back(data.subspan(offset, maxChunk));
+    offset += maxChunk;
+  }
+  out.push_back(data.subspan(offset));
+  return out;
+}
+
+std::vector<std::byte> MpiCommunicator::Impl::receiveMessage(int source, int tag) const {
+  std::vector<std::byte> message;
+  for (;;) {
+    MPI_Status status;
+    check(MPI_Probe(source, tag, comm, &status), "MPI_Probe");
+    std::vector<std::byte> chunk = receiveProbed(source, tag, status);
+    const bool more = chunk.size() == maxChunk;
+    if (message.empty() && !more) return chunk;
+    message.insert(message.end(), chunk.begin(), chunk.end());
+    if (!more) return message;
+  }
+}
+
 void MpiCommunicator::sendBytes(int destination, int tag, std::span<const std::byte> data) {
-  check(MPI_Send(sendPointer(data), messageLength(data.size()), MPI_BYTE, destination, tag,
-                 impl_->comm),
-        "MPI_Send");
+  for (const std::span<const std::byte> chunk : impl_->chunks(data))
+    check(MPI_Send(sendPointer(chunk), messageLength(chunk.size()), MPI_BYTE, destination, tag, impl_->comm),
+          "MPI_Send");
 }
 
 std::vector<std::byte> MpiCommunicator::receiveBytes(int source, int tag) {
-  MPI_Status status;
-  check(MPI_Probe(source, tag, impl_->comm, &status), "MPI_Probe");
-  return impl_->receiveProbed(source, tag, status);
+  return impl_->receiveMessage(source, tag);
 }
 
 std::vector<std::byte> MpiCommunicator::shiftBytes(int destination, int source, int tag,
                                                    std::span<const std::byte> data) {
-  // The send is posted first, so every rank of a ring can probe for its source's message.
-  MPI_Request request = MPI_REQUEST_NULL;
-  check(MPI_Isend(sendPointer(data), messageLength(data.size()), MPI_BYTE, destination, tag,
-                  impl_->comm, &request),
-        "MPI_Isend");
-  MPI_Status status;
-  check(MPI_Probe(source, tag, impl_->comm, &status), "MPI_Probe");
-  std::vector<std::byte> received = impl_->receiveProbed(source, tag, status);
-  check(MPI_Wait(&request, MPI_STATUS_IGNORE), "MPI_Wait");
+  // The sends are posted first, so every rank of a ring can probe for its source's message.
+  const std::vector<std::span<const std::byte>> pieces = impl_->chunks(data);
+  std::vector<MPI_Request> requests(pieces.size(), MPI_REQUEST_NULL);
+  for (std::size_t i = 0; i < pieces.size(); ++i)
+    check(MPI_Isend(sendPointer(pieces[i]), messageLength(pieces[i].size()), MPI_BYTE, destination, tag,
+                    impl_->comm, &requests[i]),
+          "MPI_Isend");
+  std::vector<std::byte> received = impl_->receiveMessage(source, tag);
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
   return received;
+}
+
+void MpiCommunicator::setMaxMessageBytes(std::size_t bytes) {
+  if (bytes < 1 || bytes > static_cast<std::size_t>(INT_MAX))
+    throw InternalError("MpiCommunicator: chunk size must be 1 .. INT_MAX bytes");
+  impl_->maxChunk = bytes;
 }
 
 void MpiCommunicator::barrier() { check(MPI_Barrier(impl_->comm), "MPI_Barrier"); }

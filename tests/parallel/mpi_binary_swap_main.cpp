@@ -2,7 +2,7 @@
 // Every rank's image comes from (seed, rank), so rank 0 can regenerate all of them. Not a gtest
 // (the tests/ glob skips it); CMake runs it under mpirun for several rank counts.
 //
-//   mpi_binary_swap [--width W] [--height H] [--seed S] [--fail-rank R]
+//   mpi_binary_swap [--width W] [--height H] [--seed S] [--fail-rank R] [--chunk BYTES]
 //
 // --fail-rank R makes rank R throw before compositing: every rank must then end non-zero promptly
 // with the message printed once (MpiCommunicator::abort through runWithMpi).
@@ -32,6 +32,7 @@ struct Options {
   int height = 37;
   std::uint32_t seed = 1;
   int failRank = -1;
+  int chunk = 0;  ///< > 0: MPI message chunk size in bytes (exercises chunked messages)
 };
 
 Options parse(int argc, char** argv) {
@@ -44,6 +45,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--height") options.height = value;
     else if (flag == "--seed") options.seed = static_cast<std::uint32_t>(value);
     else if (flag == "--fail-rank") options.failRank = value;
+    else if (flag == "--chunk") options.chunk = value;
     else throw vrf::InputError("mpi_binary_swap: unknown option " + std::string(flag));
   }
   if (options.width < 1 || options.height < 1) throw vrf::InputError("mpi_binary_swap: bad size");
@@ -117,6 +119,9 @@ int run(Communicator& communicator, const Options& options) {
 
 int main(int argc, char** argv) {
   return vrf::parallel::runWithMpi(argc, argv, [&](Communicator& communicator) {
-    return run(communicator, parse(argc, argv));
+    const Options options = parse(argc, argv);
+    if (options.chunk > 0)
+      dynamic_cast<vrf::parallel::MpiCommunicator&>(communicator).setMaxMessageBytes(static_cast<std::size_t>(options.chunk));
+    return run(communicator, options);
   });
 }

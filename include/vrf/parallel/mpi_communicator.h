@@ -41,6 +41,10 @@ class MpiCommunicator final : public Communicator {
   void barrier() override;
   void allreduce(std::span<double> values, ReduceOp op) override;
   void allreduce(std::span<std::uint64_t> values, ReduceOp op) override;
+  /// Messages longer than this travel as several MPI messages (MPI counts are ints): 1 GiB by
+  /// default; tests set a small value to exercise the chunking. Every rank must use the same.
+  void setMaxMessageBytes(std::size_t bytes);
+
   /// Prints "vrf: rank R: message" to stderr and calls MPI_Abort(exitCode) on every rank.
   [[noreturn]] void abort(std::string_view message, int exitCode = 2) override;
 
