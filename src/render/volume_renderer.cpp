@@ -423,9 +423,14 @@ image::Image VolumeRenderer::render(const Camera& camera, FrameStats& stats,
     for (std::size_t tile = begin; tile < end; ++tile) {
       const int tx = static_cast<int>(tile % static_cast<std::size_t>(tilesX));
       const int ty = static_cast<int>(tile / static_cast<std::size_t>(tilesX));
+      // Counters live on this thread's stack while the tile renders: the per-tile slots are
+      // neighbours in memory, and updating them per interval from several threads would make
+      // the cores fight over their cache lines.
+      accel::TraversalStats traversalStats;
+      std::uint64_t samples = 0, failures = 0;
       for (int y = ty * kTileSize; y < std::min(height, (ty + 1) * kTileSize); ++y)
         for (int x = tx * kTileSize; x < std::min(width, (tx + 1) * kTileSize); ++x) {
-          const RayResult r = traceRay(camera.ray(x + 0.5, y + 0.5), tileStats[tile]);
+          const RayResult r = traceRay(camera.ray(x + 0.5, y + 0.5), traversalStats);
           const Vec3d c = r.color + (1.0 - r.alpha) * background;
           img.at(x, y, 0) = static_cast<float>(c.x());
           img.at(x, y, 1) = static_cast<float>(c.y());
@@ -433,9 +438,12 @@ image::Image VolumeRenderer::render(const Camera& camera, FrameStats& stats,
           img.at(x, y, 3) = static_cast<float>(r.alpha);
           if (depthChannel >= 0) img.at(x, y, depthChannel) = static_cast<float>(r.depth);
           if (samplesChannel >= 0) img.at(x, y, samplesChannel) = static_cast<float>(r.samples);
-          tileSamples[tile] += r.samples;
-          tileFailures[tile] += r.newtonFailures;
+          samples += r.samples;
+          failures += r.newtonFailures;
         }
+      tileStats[tile] = traversalStats;
+      tileSamples[tile] = samples;
+      tileFailures[tile] = failures;
       const std::size_t finished = done.fetch_add(1) + 1;
       if (progress) progress(static_cast<double>(finished) / static_cast<double>(tileCount));
     }
