@@ -107,7 +107,6 @@ class ByteWriter {
     append(std::as_bytes(std::span<const char>(s.data(), s.size())));
   }
   std::vector<std::byte> take() { return std::move(bytes_); }
-  void reserve(std::size_t n) { bytes_.reserve(n); }
 
  private:
   void append(std::span<const std::byte> b) { bytes_.insert(bytes_.end(), b.begin(), b.end()); }
@@ -327,8 +326,7 @@ mesh::HexMesh unpackCells(const std::vector<std::vector<std::byte>>& messages, c
     r.getSpan(std::span<std::int64_t>(ids));
     r.getSpan(std::span<float>(xyz));
     map.resize(nodes);
-    const std::size_t firstNew = local.points.size();
-    std::vector<std::uint32_t> fresh;  // message node -> appended (new) or not
+    std::vector<std::uint32_t> fresh;  // the message's nodes this rank had not seen yet
     for (std::size_t i = 0; i < nodes; ++i) {
       const auto [it, inserted] = index.try_emplace(keyOf(byId, ids[i], &xyz[3 * i]),
                                                     static_cast<std::uint32_t>(local.points.size()));
@@ -339,7 +337,6 @@ mesh::HexMesh unpackCells(const std::vector<std::vector<std::byte>>& messages, c
         fresh.push_back(static_cast<std::uint32_t>(i));
       }
     }
-    (void)firstNew;
     for (std::size_t a = 0; a < layout.size(); ++a) {
       const auto comps = static_cast<std::size_t>(layout[a].components);
       values.resize(nodes * comps);
