@@ -329,6 +329,9 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
       stretchStart = interval.tIn;
       sampleInStretch = false;
     }
+    // More than a step past this rank's block nothing is left to evaluate, and no sample is
+    // pending (a lattice point or a stretch end has bounded the last one): stop the ray.
+    if (interval.tIn > ownedEnd + ds) return false;
     lastOut = interval.tOut;
 
     // First lattice point at or after tIn.
