@@ -52,8 +52,17 @@ echo "== vrf generate"
 echo "== vrf render"
 "$vrf" render "$scene" --input "$out/hill.vtu" -o "$out/vrf.exr"
 echo "== ParaView ($mapper)"
-xvfb-run -a pvpython tools/paraview_render.py "$scene" --input "$out/hill.vtu" --mapper "$mapper" \
-  -o "$out/paraview.png" --linear-tiff "$out/paraview.tiff" --report "$out/paraview.json"
+# On a loaded machine pvpython sometimes connects before Xvfb is ready ("bad X server
+# connection"): try up to three times.
+for attempt in 1 2 3; do
+  if xvfb-run -a pvpython tools/paraview_render.py "$scene" --input "$out/hill.vtu" --mapper "$mapper" \
+       -o "$out/paraview.png" --linear-tiff "$out/paraview.tiff" --report "$out/paraview.json"; then
+    break
+  fi
+  [ "$attempt" -eq 3 ] && { echo "compare-paraview: pvpython failed 3 times" >&2; exit 1; }
+  echo "compare-paraview: pvpython failed (attempt $attempt), retrying" >&2
+  sleep 2
+done
 echo "== vrf compare (display space: both sides sRGB-encoded from linear)"
 status=0
 "$vrf" compare "$out/vrf.exr" "$out/paraview.tiff" --diff "$out/diff.png" \
