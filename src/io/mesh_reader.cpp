@@ -20,6 +20,8 @@ std::string lowerExtension(const std::filesystem::path& path) {
 
 }  // namespace
 
+bool isPartitionedMeshPath(const std::filesystem::path& path) { return lowerExtension(path) == ".pvtu"; }
+
 mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string* format) {
   const std::string ext = lowerExtension(path);
   if (ext == ".pvtu") {

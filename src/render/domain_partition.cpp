@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -61,9 +60,7 @@ SourcePart readSourcePart(const InputDesc& input, const DomainLoadOptions& optio
   }
   const fs::path path = resolveInputPath(options.sceneDirectory, input.file);
   part.source = path.string();
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (extension == ".pvtu") {
+  if (io::isPartitionedMeshPath(path)) {
     const std::vector<fs::path> pieces = io::parsePvtuPieceList(readWholeFile(path), path);
     std::vector<mesh::HexMesh> mine;
     bool allIds = true;

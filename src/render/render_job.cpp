@@ -205,9 +205,14 @@ void applyBackground(image::Image& img, const Vec3d& background) {
     }
 }
 
+/// `count` per second of render time per core (threads x ranks); 0 before anything rendered.
+double perCoreRate(std::uint64_t count, const RenderReport& report) {
+  const double coreSeconds = report.times.render * report.threads * report.ranks;
+  return coreSeconds > 0 ? static_cast<double>(count) / coreSeconds : 0.0;
+}
+
 void writeTimings(const RenderReport& report, int frames, const fs::path& path) {
   const PhaseTimes& t = report.times;
-  const double coreSeconds = t.render * report.threads * report.ranks;
   std::vector<std::uint64_t> sent(report.loadBytesSent.size());
   for (std::size_t r = 0; r < sent.size(); ++r) sent[r] = report.loadBytesSent[r] + report.compositeBytesSent[r];
   const nlohmann::json json{
@@ -224,8 +229,8 @@ void writeTimings(const RenderReport& report, int frames, const fs::path& path) 
       {"bytes_sent_composite", report.compositeBytesSent},
       {"intervals", report.totals.traversal.intervals},
       {"samples", report.totals.samples},
-      {"intervals_per_second_per_core", coreSeconds > 0 ? double(report.totals.traversal.intervals) / coreSeconds : 0.0},
-      {"samples_per_second_per_core", coreSeconds > 0 ? double(report.totals.samples) / coreSeconds : 0.0}};
+      {"intervals_per_second_per_core", perCoreRate(report.totals.traversal.intervals, report)},
+      {"samples_per_second_per_core", perCoreRate(report.totals.samples, report)}};
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   AtomicOutputFile file(path);
   file.write(json.dump(2) + "\n");
@@ -379,7 +384,6 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   if (writer && !options.timingsPath.empty()) writeTimings(report, frameCount, options.timingsPath);
   if (writer && !options.quiet) {
     const PhaseTimes& t = report.times;
-    const double coreSeconds = t.render * report.threads * report.ranks;
     const std::string ranksText = comm ? std::to_string(report.ranks) + " rank(s) x " : "";
     char compositeText[64] = "";
     if (comm) std::snprintf(compositeText, sizeof compositeText, "composite %.3f s, ", t.composite);
@@ -388,8 +392,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
                  "%swrite %.3f s; %.3g intervals/s/core, %.3g samples/s/core\n",
                  report.cells, frameCount, ranksText.c_str(), report.threads, t.load, t.pipeline, t.bvh, t.render,
                  compositeText, t.write,
-                 coreSeconds > 0 ? double(report.totals.traversal.intervals) / coreSeconds : 0.0,
-                 coreSeconds > 0 ? double(report.totals.samples) / coreSeconds : 0.0);
+                 perCoreRate(report.totals.traversal.intervals, report), perCoreRate(report.totals.samples, report));
   }
   return report;
 }

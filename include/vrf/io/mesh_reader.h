@@ -22,6 +22,9 @@ struct LoadedMesh {
   std::string format;                 ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu".
 };
 
+/// True for a ".pvtu" path (any case): a partitioned file whose pieces can be read separately.
+bool isPartitionedMeshPath(const std::filesystem::path& path);
+
 /// Reads `path` (format chosen by extension), validates it and applies the policy.
 /// Throws InputError with "<file>: <place>: <what>" on any problem.
 LoadedMesh readMesh(const std::filesystem::path& path, const ReadOptions& options = {});
