@@ -5,6 +5,7 @@
 //
 //   build/release/bench/render_bench [--cells-r 32] [--cells-theta 512] [--cells-z 64]
 //                                    [--size 1024] [--reps 3] [--threads N] [--model tensor|eigen]
+//                                    [--traversal both|face-walk|all-hits]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -39,7 +40,7 @@ Summary summarize(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int nr = 32, ntheta = 512, nz = 64, size = 1024, reps = 3, threads = 0;
-  std::string model = "tensor";
+  std::string model = "tensor", traversalChoice = "both";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const std::string value = argv[i + 1];
@@ -50,6 +51,8 @@ int main(int argc, char** argv) {
     else if (key == "--reps") reps = std::stoi(value);
     else if (key == "--threads") threads = std::stoi(value);
     else if (key == "--model") model = value;
+    else if (key == "--traversal" && (value == "both" || value == "face-walk" || value == "all-hits"))
+      traversalChoice = value;
     else {
       std::fprintf(stderr, "render_bench: unknown option %s\n", key.c_str());
       return 1;
@@ -80,6 +83,8 @@ int main(int argc, char** argv) {
   std::printf("generate %.3f s, pipeline (gradient + calibration) %.3f s, mesh+fields %.1f B/cell\n",
               generateSeconds, pipelineSeconds, double(fieldBytes) / double(mesh.cellCount()));
   for (const auto kind : {vrf::accel::TraversalKind::FaceWalk, vrf::accel::TraversalKind::AllHits}) {
+    const bool faceWalk = kind == vrf::accel::TraversalKind::FaceWalk;
+    if (traversalChoice != "both" && faceWalk != (traversalChoice == "face-walk")) continue;
     start = Clock::now();
     const auto traversal = vrf::accel::makeCellTraversal(mesh, kind);
     const double build = seconds(start);

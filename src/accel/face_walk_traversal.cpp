@@ -132,14 +132,14 @@ FaceWalkTraversal::WalkEnd FaceWalkTraversal::walk(const ShearedRay& sheared, me
   FaceHit hits[kMaxCellHits];
   for (;;) {
     ++stats.cellVisits;
-    const int count = intersectCell(*geometry_, cell, sheared, hits);
+    const int count = intersectCell<true>(*geometry_, cell, sheared, hits);
     // The exit is the nearest unused exiting hit at or after the entry. Hits a rounding error
     // before the entry belong to the same point, hence the tolerance.
     const double tolerance = geometry_->tieTolerance(t);
     int exit = -1;
     for (int i = 0; i < count; ++i) {
       const FaceHit& h = hits[i];
-      if (!h.exiting || h.t < t - tolerance || (exit >= 0 && h.t >= hits[exit].t)) continue;
+      if (h.t < t - tolerance || (exit >= 0 && h.t >= hits[exit].t)) continue;
       const unsigned triangle = h.face * 2u + h.which;
       bool used = false;
       for (int k = 0; k < crossedCount && !used; ++k) {

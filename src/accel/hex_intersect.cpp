@@ -51,6 +51,14 @@ CellGeometry::CellGeometry(const mesh::HexMesh& mesh) : mesh_(&mesh) {
         const std::uint64_t bits = t.a | (t.b << 3u) | (t.c << 6u) | (t.odd ? 1u << 9u : 0u);
         code[index / 6u] |= bits << (10u * (index % 6u));
       }
+      for (unsigned face = 0; face < 6; ++face) {
+        // The face is split along the diagonal through its lowest-ranked node (faceTriangle).
+        const auto& q = kHexFaces[face];
+        unsigned lowest = 0;
+        for (unsigned i = 1; i < 4; ++i)
+          if (nodeRank(ranks, q[i]) < nodeRank(ranks, q[lowest])) lowest = i;
+        if ((lowest & 1u) != 0) code[face / 3u] |= std::uint64_t{1} << (kDiagonalShift + face % 3u);
+      }
       triangleCodes_[c] = code;
     }
   });

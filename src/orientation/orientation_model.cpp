@@ -134,7 +134,8 @@ std::vector<mesh::DataArray> toPointArrays(const NodeStates& states) {
     a.name = std::string(name);
     a.components = components;
     a.sourceType = type;
-    a.values.resize(nodes * static_cast<std::size_t>(components));
+    // assign, not resize: GCC 12 at -O3 reports a false null dereference in resize() here.
+    a.values.assign(nodes * static_cast<std::size_t>(components), 0.0f);
     return a;
   };
   mesh::DataArray normal = make(kNormalName, 3, ScalarType::Float32);

@@ -231,14 +231,34 @@ struct SampleOptics {
   double paperAlpha = -1.0;  ///< >= 0: opacity of the sample itself (paper2012 preset).
 };
 
+/// Floats per node in a FlakeNodeBlock: J (9, row-major) and u (3): three 4-float vectors.
+constexpr std::size_t kFlakeNodeFloats = 12;
+
+/// The nodal J and u of one cell for placement Sample, gathered once per interval in the arrays'
+/// own float precision. Laid out node by node, so that interpolating all twelve values is a few
+/// vector multiply-adds of one weight times one node's row.
+struct alignas(64) FlakeNodeBlock {
+  float value[8][kFlakeNodeFloats];
+};
+
 /// The cell data an interval needs, fetched once per interval.
 struct CellData {
   std::array<Vec3d, 8> x;
-  std::array<Mat3d, 8> j;
-  std::array<Vec3d, 8> u;
+  FlakeNodeBlock flake;
   std::array<OrientationState, 8> states;
   std::array<double, 8> scalar{};
 };
+
+/// J and u at a sample: sum_i w_i (J_i, u_i), in float like the data, summed node by node.
+void interpolateFlake(const FlakeNodeBlock& block, const std::array<double, 8>& w, Mat3d& j, Vec3d& u) {
+  alignas(64) float sum[kFlakeNodeFloats] = {};
+  for (std::size_t i = 0; i < 8; ++i) {
+    const auto weight = static_cast<float>(w[i]);
+    for (std::size_t k = 0; k < kFlakeNodeFloats; ++k) sum[k] += weight * block.value[i][k];
+  }
+  j << sum[0], sum[1], sum[2], sum[3], sum[4], sum[5], sum[6], sum[7], sum[8];
+  u = Vec3d(sum[9], sum[10], sum[11]);
+}
 
 }  // namespace
 
@@ -248,9 +268,15 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   const bool flake = p.model != VisualModel::Scalar;
   const bool nodePlacement = flake && field_.orientation.placement == orientation::Placement::Node;
   const Vec3d v = -cameraRay.direction;  // toward the eye
-  const Vec3d l = p.light == LightKind::Headlight ? v : p.lightDirection;
-  const Vec3d h = orientation::referenceDirection(orientation::ReferenceDirection::Half, l, v);
+  const bool headlight = p.light == LightKind::Headlight;
+  const Vec3d l = headlight ? v : p.lightDirection;
+  // With a headlight the half vector is the view direction itself; saying so exactly lets the
+  // oriented shading below evaluate one facing term for extinction, diffuse and specular.
+  const Vec3d h = headlight ? v : orientation::referenceDirection(orientation::ReferenceDirection::Half, l, v);
+  const bool glossyAlongLight = p.model == VisualModel::Eigen && p.eigenDirection == orientation::ReferenceDirection::Light;
+  const Vec3d& glossyDirection = glossyAlongLight ? l : h;
   const double ds = p.step;
+  const double inverseStep = 1.0 / ds;
 
   RayResult result;
   // A rank evaluates only the samples of its block: the ray's stretch inside the block's box.
@@ -287,11 +313,23 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
       o.color = p.albedo * p.ambient + tint * intensity;
       return o;
     }
+    if (s.wTumbling == 0.0) {
+      // ORIENTED/ISO blend (every tensor-method state): the responses of §3.3 without the
+      // tumbling term, sharing the facing term wherever two directions coincide.
+      const double isoResponse = 0.5 * s.wIso;
+      const double facingView = std::abs(s.normal.dot(v));
+      const double facingLight = headlight ? facingView : std::abs(s.normal.dot(l));
+      const double facingGlossy = headlight && !glossyAlongLight ? facingView : std::abs(s.normal.dot(glossyDirection));
+      o.sigma = p.sigma0 * (s.wOriented * facingView + isoResponse);
+      double glossy = s.wIso * p.lobe.isoValue;
+      if (s.wOriented != 0.0) glossy += s.wOriented * orientation::lobePower(facingGlossy, p.lobe);
+      const double intensity = p.diffuse * (s.wOriented * facingLight + isoResponse) + p.specular * glossy;
+      o.color = p.albedo * p.ambient + tint * intensity;
+      return o;
+    }
     o.sigma = p.sigma0 * orientation::response(s, v);
-    double diffuse = p.diffuse * orientation::response(s, l);
-    double specular = p.specular * orientation::glossyResponse(s, h, p.lobe);
-    if (p.model == VisualModel::Eigen && p.eigenDirection == orientation::ReferenceDirection::Light)
-      specular = p.specular * orientation::glossyResponse(s, l, p.lobe);
+    const double diffuse = p.diffuse * orientation::response(s, l);
+    const double specular = p.specular * orientation::glossyResponse(s, glossyDirection, p.lobe);
     o.color = p.albedo * p.ambient + tint * (diffuse + specular);
     return o;
   };
@@ -315,6 +353,8 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   // stretch exactly. A sample is composited once the next one exists or its stretch has ended
   // (the "pending" sample), because only then is its upper end known.
   CellData cell;
+  const float* gradientValues = flake && !nodePlacement ? field_.gradient.values.data() : nullptr;
+  const float* velocityValues = flake && !nodePlacement && field_.velocity ? field_.velocity->values.data() : nullptr;
   bool sampleInStretch = false;
   const auto resolvePending = [&](double upper) {
     pending = false;
@@ -335,7 +375,7 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
     lastOut = interval.tOut;
 
     // First lattice point at or after tIn.
-    double k = std::ceil(interval.tIn / ds - 0.5);
+    double k = std::ceil(interval.tIn * inverseStep - 0.5);  // a guess; the loops make it exact
     while ((k + 0.5) * ds < interval.tIn) k += 1.0;
     while ((k - 0.5) * ds >= interval.tIn) k -= 1.0;
     if ((k + 0.5) * ds >= interval.tOut) return true;  // no sample in this cell
@@ -349,30 +389,45 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
       } else if (nodePlacement) {
         cell.states[i] = field_.nodeStates.state(n);
       } else {
-        cell.j[i] = field::gradientAt(field_.gradient, n);
-        cell.u[i] = field::vectorAt(*field_.velocity, n);
+        // Element loops, not copy_n: these short copies would otherwise become memmove calls.
+        const float* g = gradientValues + 9 * n;
+        for (std::size_t c = 0; c < 9; ++c) cell.flake.value[i][c] = g[c];
+        if (velocityValues != nullptr) {
+          const float* velocity = velocityValues + 3 * n;
+          for (std::size_t c = 0; c < 3; ++c) cell.flake.value[i][9 + c] = velocity[c];
+        }
       }
     }
     const TrilinearMap map(cell.x);
-    const Vec3d stepVector = ds * cameraRay.direction;
-    Vec3d xi = Vec3d::Constant(0.5);
-    Mat3d inverse;
-    bool predicted = false;
-    for (; (k + 0.5) * ds < interval.tOut; k += 1.0) {
-      const double t = (k + 0.5) * ds;
-      if (!owned(t)) {
-        // Another rank evaluates this sample; it still bounds the segments of this rank's
-        // neighbouring samples, exactly as in one process.
-        if (pending && !resolvePending(t - 0.5 * ds)) return false;
-        sampleInStretch = true;
-        predicted = false;
-        xi = Vec3d::Constant(0.5);
-        continue;
+    // The inverse map at each sample starts from the cell's affine approximation around its
+    // centre and is refined by chord steps with the centre's inverse Jacobian, taken once per
+    // interval; full Newton takes over where the cell is too curved for that to converge. No
+    // sample's start depends on the previous sample's result, so the samples of a cell are
+    // independent chains of arithmetic the processor can overlap.
+    const Vec3d centre = Vec3d::Constant(0.5);
+    Mat3d inverse = Mat3d::Zero();
+    Vec3d centreImage = Vec3d::Zero();
+    bool prepared = false, haveInverse = false;
+    const auto prepare = [&] {
+      if (prepared) return;
+      prepared = true;
+      haveInverse = map.inverseJacobian(centre, inverse);
+      centreImage = map.point(centre);
+    };
+    /// The sample at t on the scalar path (every model and placement).
+    const auto evaluate = [&](double t) {
+      prepare();
+      const Vec3d position = cameraRay.origin + t * cameraRay.direction;
+      Vec3d xi = centre;
+      bool located = false;
+      if (haveInverse) {
+        xi = centre + inverse * (position - centreImage);
+        located = map.refine(position, xi, inverse, kSampleLocationTolerance) > 0;
       }
-      // Predict from the previous sample of this cell (one free Newton step along the ray).
-      if (predicted) xi = (xi + inverse * stepVector).cwiseMax(0.0).cwiseMin(1.0);
-      predicted = map.solve(cameraRay.origin + t * cameraRay.direction, xi, &inverse) > 0;
-      if (!predicted) ++result.newtonFailures;
+      if (!located) {
+        xi = centre;
+        if (map.solve(position, xi) <= 0) ++result.newtonFailures;
+      }
       const std::array<double, 8> w = field::hexShape(xi);
       SampleOptics o;
       if (!flake) {
@@ -383,8 +438,15 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
       } else if (nodePlacement) {
         o = shade(orientation::sampleFromNodeStates(cell.states, w));
       } else {
-        o = shade(orientation::sampleFromGradients(field_.orientation, cell.j, cell.u, w));
+        Mat3d j;
+        Vec3d u;
+        interpolateFlake(cell.flake, w, j, u);
+        o = shade(orientation::pointState(field_.orientation, j, u));
       }
+      return o;
+    };
+    /// Takes the next lattice sample in ray order: composites the pending one, keeps this one.
+    const auto accept = [&](double t, const SampleOptics& o) {
       ++result.samples;
       if (pending && !resolvePending(t - 0.5 * ds)) return false;
       pending = true;
@@ -392,6 +454,19 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
       pendingLower = sampleInStretch ? t - 0.5 * ds : stretchStart;
       pendingOptics = o;
       sampleInStretch = true;
+      return true;
+    };
+    /// A sample another rank evaluates: it still bounds the segments of this rank's neighbouring
+    /// samples, exactly as in one process.
+    const auto skip = [&](double t) {
+      if (pending && !resolvePending(t - 0.5 * ds)) return false;
+      sampleInStretch = true;
+      return true;
+    };
+
+    for (; (k + 0.5) * ds < interval.tOut; k += 1.0) {
+      const double t = (k + 0.5) * ds;
+      if (!(owned(t) ? accept(t, evaluate(t)) : skip(t))) return false;
     }
     return true;
   });

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 namespace vrf::accel {
@@ -121,6 +122,95 @@ TEST(HexIntersect, SharedFaceGivesBitwiseEqualExitAndEntry) {
     }
   }
   EXPECT_GT(checked, 1000);
+}
+
+
+/// One hex with every corner moved at random (non-planar faces), node ids shuffled.
+mesh::HexMesh distortedCell(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  mesh::HexMesh m;
+  std::array<mesh::NodeId, 8> ids{0, 1, 2, 3, 4, 5, 6, 7};
+  std::shuffle(ids.begin(), ids.end(), rng);
+  m.points.resize(8);
+  mesh::Hex h{};
+  for (int n = 0; n < 8; ++n) {
+    const auto& o = mesh::kHexCorner[n];
+    m.points[ids[n]] = Vec3f(static_cast<float>(o[0] + jitter(rng)), static_cast<float>(o[1] + jitter(rng)),
+                             static_cast<float>(o[2] + jitter(rng)));
+    h[n] = ids[n];
+  }
+  m.cells.push_back(h);
+  return m;
+}
+
+TEST(HexIntersect, SharedEdgeKernelEqualsTestingEachTriangleOnItsOwn) {
+  // intersectCell evaluates each of the 18 edges once; the one-triangle-at-a-time test must give
+  // the same hits, bit for bit, and the exits-only form exactly the exiting ones.
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int hitsSeen = 0;
+  for (int c = 0; c < 200; ++c) {
+    const mesh::HexMesh m = distortedCell(rng);
+    const CellGeometry g(m);
+    const mesh::Hex& nodes = m.cells[0];
+    for (int i = 0; i < 50; ++i) {
+      // Aim at a random point of the cell's box, or exactly at one of its corners.
+      Vec3d target(u(rng), u(rng), u(rng));
+      if (i % 5 == 0) target = m.points[nodes[static_cast<std::size_t>(i / 5 % 8)]].cast<double>();
+      const Vec3d origin = Vec3d(0.5, 0.5, 0.5) + 3.0 * Vec3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+      const ShearedRay r(makeRay(origin, target));
+      ShearedVertex v[8];
+      for (unsigned k = 0; k < 8; ++k) v[k] = shearVertex(r, m.points[nodes[k]]);
+      FaceHit expected[kMaxCellHits];
+      int expectedCount = 0;
+      for (unsigned face = 0; face < 6; ++face)
+        for (unsigned which = 0; which < 2; ++which) {
+          const SortedTriangle tri = g.triangle(0, face, which);
+          FaceHit& h = expected[expectedCount];
+          if (intersectSortedTriangle(v[tri.a], v[tri.b], v[tri.c], tri.odd, h.t, h.exiting)) {
+            h.face = static_cast<std::uint8_t>(face);
+            h.which = static_cast<std::uint8_t>(which);
+            ++expectedCount;
+          }
+        }
+      FaceHit all[kMaxCellHits], exits[kMaxCellHits];
+      const int allCount = intersectCell(g, 0, r, all);
+      const int exitCount = intersectCell<true>(g, 0, r, exits);
+      ASSERT_EQ(allCount, expectedCount) << "cell " << c << " ray " << i;
+      int e = 0;
+      for (int k = 0; k < allCount; ++k) {
+        EXPECT_EQ(all[k].t, expected[k].t);
+        EXPECT_EQ(all[k].exiting, expected[k].exiting);
+        EXPECT_EQ(all[k].face, expected[k].face);
+        EXPECT_EQ(all[k].which, expected[k].which);
+        if (!expected[k].exiting) continue;
+        ASSERT_LT(e, exitCount);
+        EXPECT_EQ(exits[e].t, expected[k].t);
+        EXPECT_EQ(exits[e].face, expected[k].face);
+        ++e;
+      }
+      EXPECT_EQ(e, exitCount);
+      hitsSeen += allCount;
+    }
+  }
+  EXPECT_GT(hitsSeen, 10000);
+}
+
+TEST(HexIntersect, DiagonalMaskNamesTheEdgeBothTrianglesOfAFaceShare) {
+  std::mt19937_64 rng(5);
+  for (int c = 0; c < 100; ++c) {
+    const mesh::HexMesh m = distortedCell(rng);
+    const CellGeometry g(m);
+    const unsigned mask = g.diagonalMask(0);
+    for (unsigned face = 0; face < 6; ++face) {
+      const SortedTriangle t0 = g.triangle(0, face, 0), t1 = g.triangle(0, face, 1);
+      const auto& q = kHexFaces[face];
+      const bool odd = ((mask >> face) & 1u) != 0;
+      const std::uint8_t d0 = odd ? q[1] : q[0], d1 = odd ? q[3] : q[2];
+      const auto has = [](const SortedTriangle& t, std::uint8_t n) { return t.a == n || t.b == n || t.c == n; };
+      EXPECT_TRUE(has(t0, d0) && has(t0, d1) && has(t1, d0) && has(t1, d1)) << "cell " << c << " face " << face;
+    }
+  }
 }
 
 }  // namespace

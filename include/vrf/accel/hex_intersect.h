@@ -146,6 +146,15 @@ class CellGeometry {
     return {static_cast<std::uint8_t>(bits & 7u), static_cast<std::uint8_t>((bits >> 3) & 7u),
             static_cast<std::uint8_t>((bits >> 6) & 7u), ((bits >> 9) & 1u) != 0};
   }
+  /// Which diagonal splits each face: bit f set when face f of `cell` is split along its nodes
+  /// (1, 3) of kHexFaces, clear for (0, 2). Kept in the spare top bits of the triangle codes.
+  unsigned diagonalMask(mesh::CellId cell) const {
+    const std::array<std::uint64_t, 2>& words = triangleCodes_[cell];
+    return static_cast<unsigned>((words[0] >> kDiagonalShift) | ((words[1] >> kDiagonalShift) << 3u)) & 63u;
+  }
+  /// Bit position of the three faces' diagonal bits in each triangle-code word (6 triangles of
+  /// 10 bits fill bits 0..59).
+  static constexpr unsigned kDiagonalShift = 60;
   /// Bounds of all nodes.
   const Bounds3f& bounds() const { return bounds_; }
   /// Longest side of the bounds: the length scale of tolerances.
@@ -193,23 +202,75 @@ inline constexpr int kMaxCellHits = 12;
 /// Most intervals one cell can produce along one ray (a folded cell is entered up to 6 times).
 inline constexpr int kMaxCellIntervals = 6;
 
+/// The 18 edges of a cell's triangulation: its 12 hex edges (slots 0..11) and one diagonal per
+/// face (slot 12 + face). kCellEdgeSlot[i][j] is the slot of local nodes i, j (either order; both
+/// possible diagonals of a face share its slot, since a cell uses one of them).
+inline constexpr auto kCellEdgeSlot = [] {
+  std::array<std::array<std::uint8_t, 8>, 8> slot{};
+  constexpr std::uint8_t edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                                         {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  for (std::uint8_t e = 0; e < 12; ++e) {
+    slot[edges[e][0]][edges[e][1]] = e;
+    slot[edges[e][1]][edges[e][0]] = e;
+  }
+  for (std::uint8_t f = 0; f < 6; ++f) {
+    const auto& q = kHexFaces[f];
+    slot[q[0]][q[2]] = slot[q[2]][q[0]] = static_cast<std::uint8_t>(12 + f);
+    slot[q[1]][q[3]] = slot[q[3]][q[1]] = static_cast<std::uint8_t>(12 + f);
+  }
+  return slot;
+}();
+
+/// The lower and higher local node of each hex-edge slot 0..11.
+inline constexpr std::uint8_t kCellEdgeNodes[12][2] = {{0, 1}, {1, 2}, {2, 3}, {0, 3}, {4, 5}, {5, 6},
+                                                       {6, 7}, {4, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+
 /// Intersects the ray with the 12 triangles of `cell`; writes the hits in face order to `hits`
-/// and returns their number.
-inline int intersectCell(const CellGeometry& geometry, mesh::CellId cell, const ShearedRay& ray,
-                         FaceHit* hits) {
+/// and returns their number; with kExitsOnly, only the hits where the ray leaves the cell.
+///
+/// A triangulated hex has 18 distinct edges, each used by two to four triangle tests, so their
+/// edge functions are evaluated once per cell (for the edge from the lower to the higher local
+/// node) and negated where a triangle runs the edge the other way. Negation is exact
+/// (edgeFunction is exactly antisymmetric), so every triangle sees bitwise the values it would
+/// compute itself and the result equals testing the triangles one by one.
+template <bool kExitsOnly = false>
+inline int intersectCell(const CellGeometry& geometry, mesh::CellId cell, const ShearedRay& ray, FaceHit* hits) {
   const mesh::Hex& nodes = geometry.cell(cell);
   ShearedVertex v[8];
   for (unsigned i = 0; i < 8; ++i) v[i] = shearVertex(ray, geometry.point(nodes[i]));
+  double edge[18];
+  for (unsigned e = 0; e < 12; ++e) edge[e] = edgeFunction(v[kCellEdgeNodes[e][0]], v[kCellEdgeNodes[e][1]]);
+  const unsigned diagonals = geometry.diagonalMask(cell);
+  for (unsigned face = 0; face < 6; ++face) {
+    const auto& q = kHexFaces[face];
+    const bool odd = ((diagonals >> face) & 1u) != 0;
+    const std::uint8_t i = odd ? q[1] : q[0], j = odd ? q[3] : q[2];
+    edge[12 + face] = edgeFunction(v[std::min(i, j)], v[std::max(i, j)]);
+  }
+  // edgeFunction(v[p], v[q]) from the table.
+  const auto directed = [&edge](unsigned p, unsigned q) {
+    const double e = edge[kCellEdgeSlot[p][q]];
+    return p < q ? e : -e;
+  };
   int count = 0;
   for (unsigned face = 0; face < 6; ++face) {
     for (unsigned which = 0; which < 2; ++which) {
       const SortedTriangle tri = geometry.triangle(cell, face, which);
-      FaceHit& hit = hits[count];
-      if (intersectSortedTriangle(v[tri.a], v[tri.b], v[tri.c], tri.odd, hit.t, hit.exiting)) {
-        hit.face = static_cast<std::uint8_t>(face);
-        hit.which = static_cast<std::uint8_t>(which);
-        ++count;
-      }
+      // The tests of intersectSortedTriangle, on the shared edge values.
+      const double u = directed(tri.b, tri.c);
+      const double w1 = directed(tri.c, tri.a);
+      if ((u < 0.0 && w1 > 0.0) || (u > 0.0 && w1 < 0.0)) continue;
+      const double w2 = directed(tri.a, tri.b);
+      if ((u < 0.0 || w1 < 0.0 || w2 < 0.0) && (u > 0.0 || w1 > 0.0 || w2 > 0.0)) continue;
+      const double det = u + w1 + w2;
+      if (det == 0.0) continue;
+      const bool exiting = (det < 0.0) != tri.odd;
+      if (kExitsOnly && !exiting) continue;
+      FaceHit& hit = hits[count++];
+      hit.t = (u * v[tri.a].z + w1 * v[tri.b].z + w2 * v[tri.c].z) / det;
+      hit.exiting = exiting;
+      hit.face = static_cast<std::uint8_t>(face);
+      hit.which = static_cast<std::uint8_t>(which);
     }
   }
   return count;

@@ -16,14 +16,12 @@ namespace vrf::field {
 
 /// Trilinear weights N_i(xi) of the eight nodes at parametric point `xi` (sum to 1).
 inline std::array<double, 8> hexShape(const Vec3d& xi) {
-  std::array<double, 8> n{};
-  for (std::size_t i = 0; i < 8; ++i) {
-    double w = 1.0;
-    for (std::size_t a = 0; a < 3; ++a)
-      w *= mesh::kHexCorner[i][a] ? xi[static_cast<Eigen::Index>(a)] : 1.0 - xi[static_cast<Eigen::Index>(a)];
-    n[i] = w;
-  }
-  return n;
+  // N_i = f_r f_s f_t with f = x or 1 - x per kHexCorner, multiplied in that order; the four
+  // (r, s) products are shared by the bottom and top nodes (one multiply each, same bits).
+  const double r1 = xi.x(), s1 = xi.y(), t1 = xi.z();
+  const double r0 = 1.0 - r1, s0 = 1.0 - s1, t0 = 1.0 - t1;
+  const double rs00 = r0 * s0, rs10 = r1 * s0, rs11 = r1 * s1, rs01 = r0 * s1;
+  return {rs00 * t0, rs10 * t0, rs11 * t0, rs01 * t0, rs00 * t1, rs10 * t1, rs11 * t1, rs01 * t1};
 }
 
 /// Parametric derivatives dN_i/dxi_a of the eight shape functions at `xi` (row i, column a).

@@ -71,28 +71,40 @@ struct GlossyLobe {
   double p = 1.0;              ///< Exponent.
   double tumblingScale = 0.0;  ///< c_p = Gamma((p+1)/2) / (sqrt(pi) Gamma(p/2+1)): circle mean of |cos|^p.
   double isoValue = 0.5;       ///< 1/(p+1): sphere mean of |cos|^p.
+  unsigned wholeExponent = 1;  ///< p when it is a whole number in [1, 64] (repeated squaring), else 0.
 
   /// Lobe of exponent p > 0.
   explicit GlossyLobe(double exponent)
       : p(exponent),
         tumblingScale(std::exp(std::lgamma(0.5 * (exponent + 1.0)) - std::lgamma(0.5 * exponent + 1.0)) /
                       std::sqrt(std::numbers::pi)),
-        isoValue(1.0 / (exponent + 1.0)) {}
+        isoValue(1.0 / (exponent + 1.0)),
+        wholeExponent(exponent >= 1.0 && exponent <= 64.0 && exponent == std::floor(exponent)
+                          ? static_cast<unsigned>(exponent)
+                          : 0u) {}
 };
+
+/// x^n by repeated squaring (exact up to the roundings of the products).
+inline double wholePower(double x, unsigned n) {
+  double result = 1.0, base = x;
+  while (n != 0) {
+    if (n & 1u) result *= base;
+    base *= base;
+    n >>= 1u;
+  }
+  return result;
+}
 
 /// x^p for x >= 0: repeated squaring when p is a small whole number, std::pow otherwise.
 inline double lobePower(double x, double p) {
-  if (p >= 1.0 && p <= 64.0 && p == std::floor(p)) {
-    auto n = static_cast<unsigned>(p);
-    double result = 1.0, base = x;
-    while (n != 0) {
-      if (n & 1u) result *= base;
-      base *= base;
-      n >>= 1u;
-    }
-    return result;
-  }
+  if (p >= 1.0 && p <= 64.0 && p == std::floor(p)) return wholePower(x, static_cast<unsigned>(p));
   return std::pow(x, p);
+}
+
+/// x^p for the lobe's exponent, its kind decided once when the lobe was made (per sample, the
+/// test of lobePower(x, p) would cost a floor() call on targets without SSE4.1).
+inline double lobePower(double x, const GlossyLobe& lobe) {
+  return lobe.wholeExponent != 0 ? wholePower(x, lobe.wholeExponent) : std::pow(x, lobe.p);
 }
 
 /// Glossy response P_p(d) = orientation average of |n.d|^p (§3.3):
@@ -103,8 +115,8 @@ inline double glossyResponse(const OrientationState& s, const Vec3d& d, const Gl
   // Only evaluate the terms whose weight is non-zero: pow() dominates the per-sample cost, and
   // integer exponents (the default p = 20) use exact repeated squaring instead.
   double value = s.wIso * lobe.isoValue;
-  if (s.wOriented != 0.0) value += s.wOriented * lobePower(std::abs(s.normal.dot(d)), lobe.p);
-  if (s.wTumbling != 0.0) value += s.wTumbling * lobe.tumblingScale * lobePower(std::sqrt(sin2), lobe.p);
+  if (s.wOriented != 0.0) value += s.wOriented * lobePower(std::abs(s.normal.dot(d)), lobe);
+  if (s.wTumbling != 0.0) value += s.wTumbling * lobe.tumblingScale * lobePower(std::sqrt(sin2), lobe);
   return value;
 }
 

@@ -19,24 +19,31 @@ struct TensorParams {
 /// Default s0 as a fraction of max |n| over the data (§1.2).
 inline constexpr double kDefaultS0Fraction = 1e-3;
 
-/// The raw (unnormalised) tensor-method normal; zero for u = 0.
-inline Vec3d tensorNormal(const Mat3d& j, const Vec3d& u) {
-  const double speed = u.norm();
-  if (!(speed > 0.0)) return Vec3d::Zero();
-  const Vec3d uh = u / speed;
+/// The raw (unnormalised) tensor-method normal n = 2 D u^ - (u^ . 2 D u^) u^ for a unit flow
+/// direction u^.
+inline Vec3d tensorNormalOfDirection(const Mat3d& j, const Vec3d& uh) {
   // 2 D u^ = J u^ + J^T u^ without forming D.
   const Vec3d twoDu = j * uh + j.transpose() * uh;
   return twoDu - uh.dot(twoDu) * uh;
 }
 
+/// The raw (unnormalised) tensor-method normal for the velocity `u`; zero for u = 0.
+inline Vec3d tensorNormal(const Mat3d& j, const Vec3d& u) {
+  const double speed = u.norm();
+  if (!(speed > 0.0)) return Vec3d::Zero();
+  return tensorNormalOfDirection(j, u / speed);
+}
+
 /// Orientation state of the tensor method at a point with gradient `j` and velocity `u`.
 inline OrientationState tensorState(const Mat3d& j, const Vec3d& u, const TensorParams& p) {
-  if (!(u.norm() > p.epsU * p.uRef)) return OrientationState::iso();
-  const Vec3d n = tensorNormal(j, u);
+  // Per sample in the renderer: one norm of u and one of n, shared by the tests and the results.
+  const double speed = u.norm();
+  if (!(speed > p.epsU * p.uRef) || !(speed > 0.0)) return OrientationState::iso();
+  const Vec3d n = tensorNormalOfDirection(j, u * (1.0 / speed));
   const double n2 = n.squaredNorm();
   if (!(n2 > 0.0)) return OrientationState::iso();
   const double c = n2 / (n2 + p.s0 * p.s0);
-  return OrientationState::oriented(n / std::sqrt(n2), c, FlakeCase::Case1);
+  return OrientationState::oriented(n * (1.0 / std::sqrt(n2)), c, FlakeCase::Case1);
 }
 
 }  // namespace vrf::orientation
