@@ -53,17 +53,30 @@ void RayHexInterval(benchmark::State& state) {
 }
 BENCHMARK(RayHexInterval);
 
-void InverseTrilinearMap(benchmark::State& state) {
-  std::array<Vec3d, 8> x;
-  for (std::size_t i = 0; i < 8; ++i) {
-    const auto& c = mesh::kHexCorner[i];
-    x[i] = Vec3d(c[0] + 0.2 * c[1] * c[2], c[1] + 0.15 * c[0], c[2] * (1.0 + 0.3 * c[0] * c[1]));
-  }
-  const render::TrilinearMap map(x);
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<double> u(0.05, 0.95);
+/// A curved cell and 1024 physical points inside it (the inverse-map benchmarks' input).
+struct CurvedCellTargets {
+  render::TrilinearMap map;
   std::vector<Vec3d> targets;
-  for (int i = 0; i < 1024; ++i) targets.push_back(map.point(Vec3d(u(rng), u(rng), u(rng))));
+
+  CurvedCellTargets() : map(corners()) {
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(0.05, 0.95);
+    for (int i = 0; i < 1024; ++i) targets.push_back(map.point(Vec3d(u(rng), u(rng), u(rng))));
+  }
+  static std::array<Vec3d, 8> corners() {
+    std::array<Vec3d, 8> x;
+    for (std::size_t i = 0; i < 8; ++i) {
+      const auto& c = mesh::kHexCorner[i];
+      x[i] = Vec3d(c[0] + 0.2 * c[1] * c[2], c[1] + 0.15 * c[0], c[2] * (1.0 + 0.3 * c[0] * c[1]));
+    }
+    return x;
+  }
+};
+
+void InverseTrilinearMap(benchmark::State& state) {
+  const CurvedCellTargets cell;
+  const render::TrilinearMap& map = cell.map;
+  const std::vector<Vec3d>& targets = cell.targets;
   std::size_t i = 0;
   for (auto _ : state) {
     Vec3d xi = Vec3d::Constant(0.5);  // cold start: the first sample of an interval
@@ -73,6 +86,27 @@ void InverseTrilinearMap(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(InverseTrilinearMap);
+
+/// The renderer's per-sample location: affine start from the centre, chord steps (refine).
+void ChordRefinedInverseMap(benchmark::State& state) {
+  const CurvedCellTargets cell;
+  const render::TrilinearMap& map = cell.map;
+  Mat3d inverse;
+  map.inverseJacobian(Vec3d::Constant(0.5), inverse);
+  const Vec3d centreImage = map.point(Vec3d::Constant(0.5));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Vec3d& p = cell.targets[i++ % cell.targets.size()];
+    Vec3d xi = Vec3d::Constant(0.5) + inverse * (p - centreImage);
+    if (map.refine(p, xi, inverse, render::kSampleLocationTolerance) < 0) {
+      xi = Vec3d::Constant(0.5);
+      map.solve(p, xi);
+    }
+    benchmark::DoNotOptimize(xi);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(ChordRefinedInverseMap);
 
 void OrientationPerSample(benchmark::State& state) {
   orientation::OrientationConfig config;

@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -252,26 +253,38 @@ inline int intersectCell(const CellGeometry& geometry, mesh::CellId cell, const 
     const double e = edge[kCellEdgeSlot[p][q]];
     return p < q ? e : -e;
   };
+  // The tests of intersectSortedTriangle on the shared edge values, for all 12 triangles
+  // without a branch (their outcomes are data-dependent and would be mispredicted): a bit per
+  // hit triangle, then only the hits are visited, in triangle (face) order.
+  double u[12], w1[12], w2[12];
+  unsigned hitMask = 0;
+  bool odd[12];
+  std::uint8_t a[12], b[12], c[12];
+  for (unsigned index = 0; index < 12; ++index) {
+    const SortedTriangle tri = geometry.triangle(cell, index / 2u, index % 2u);
+    a[index] = tri.a;
+    b[index] = tri.b;
+    c[index] = tri.c;
+    odd[index] = tri.odd;
+    u[index] = directed(tri.b, tri.c);
+    w1[index] = directed(tri.c, tri.a);
+    w2[index] = directed(tri.a, tri.b);
+    const bool anyNegative = (u[index] < 0.0) | (w1[index] < 0.0) | (w2[index] < 0.0);
+    const bool anyPositive = (u[index] > 0.0) | (w1[index] > 0.0) | (w2[index] > 0.0);
+    const double det = u[index] + w1[index] + w2[index];
+    const bool exiting = (det < 0.0) != tri.odd;
+    const bool hit = !(anyNegative & anyPositive) & (det != 0.0) & (!kExitsOnly | exiting);
+    hitMask |= static_cast<unsigned>(hit) << index;
+  }
   int count = 0;
-  for (unsigned face = 0; face < 6; ++face) {
-    for (unsigned which = 0; which < 2; ++which) {
-      const SortedTriangle tri = geometry.triangle(cell, face, which);
-      // The tests of intersectSortedTriangle, on the shared edge values.
-      const double u = directed(tri.b, tri.c);
-      const double w1 = directed(tri.c, tri.a);
-      if ((u < 0.0 && w1 > 0.0) || (u > 0.0 && w1 < 0.0)) continue;
-      const double w2 = directed(tri.a, tri.b);
-      if ((u < 0.0 || w1 < 0.0 || w2 < 0.0) && (u > 0.0 || w1 > 0.0 || w2 > 0.0)) continue;
-      const double det = u + w1 + w2;
-      if (det == 0.0) continue;
-      const bool exiting = (det < 0.0) != tri.odd;
-      if (kExitsOnly && !exiting) continue;
-      FaceHit& hit = hits[count++];
-      hit.t = (u * v[tri.a].z + w1 * v[tri.b].z + w2 * v[tri.c].z) / det;
-      hit.exiting = exiting;
-      hit.face = static_cast<std::uint8_t>(face);
-      hit.which = static_cast<std::uint8_t>(which);
-    }
+  for (; hitMask != 0; hitMask &= hitMask - 1) {
+    const auto index = static_cast<unsigned>(std::countr_zero(hitMask));
+    const double det = u[index] + w1[index] + w2[index];
+    FaceHit& hit = hits[count++];
+    hit.t = (u[index] * v[a[index]].z + w1[index] * v[b[index]].z + w2[index] * v[c[index]].z) / det;
+    hit.exiting = (det < 0.0) != odd[index];
+    hit.face = static_cast<std::uint8_t>(index / 2u);
+    hit.which = static_cast<std::uint8_t>(index % 2u);
   }
   return count;
 }
