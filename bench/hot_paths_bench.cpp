@@ -91,8 +91,8 @@ BENCHMARK(InverseTrilinearMap);
 void ChordRefinedInverseMap(benchmark::State& state) {
   const CurvedCellTargets cell;
   const render::TrilinearMap& map = cell.map;
-  Mat3d inverse;
-  map.inverseJacobian(Vec3d::Constant(0.5), inverse);
+  Mat3d inverse = Mat3d::Identity();
+  if (!map.inverseJacobian(Vec3d::Constant(0.5), inverse)) state.SkipWithError("singular cell");
   const Vec3d centreImage = map.point(Vec3d::Constant(0.5));
   std::size_t i = 0;
   for (auto _ : state) {

@@ -17,8 +17,14 @@ std::string systemReason() { return std::strerror(errno); }
 std::filesystem::path temporaryNameFor(const std::filesystem::path& target) {
   // Same directory as the target, so the final rename never crosses a file system.
   std::random_device device;
-  const auto tag = std::to_string(::getpid()) + "." + std::to_string(device() % 1000000u);
-  return target.parent_path() / ("." + target.filename().string() + ".tmp." + tag);
+  // Built by appending: GCC 12 at -O3 reports a false -Wrestrict for "literal" + std::string.
+  std::string name = ".";
+  name += target.filename().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
+  name += '.';
+  name += std::to_string(device() % 1000000u);
+  return target.parent_path() / name;
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ int parseCount(std::string_view text) {
   int value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc{} || end != text.data() + text.size() || value < 1)
-    throwInputError("--resolution", "", "'" + std::string(text) + "' is not a positive integer");
+    throwInputError("--resolution", "", std::string("'").append(text).append("' is not a positive integer"));
   return value;
 }
 

@@ -35,8 +35,14 @@ class Spool {
  public:
   explicit Spool(const std::filesystem::path& target) : target_(target) {
     std::random_device device;
-    path_ = target.parent_path() / ("." + target.filename().string() + ".spool." +
-                                    std::to_string(::getpid()) + "." + std::to_string(device() % 1000000u));
+    // Built by appending: GCC 12 at -O3 reports a false -Wrestrict for "literal" + std::string.
+    std::string name = ".";
+    name += target.filename().string();
+    name += ".spool.";
+    name += std::to_string(::getpid());
+    name += '.';
+    name += std::to_string(device() % 1000000u);
+    path_ = target.parent_path() / name;
     file_ = std::fopen(path_.c_str(), "w+b");
     if (file_ == nullptr) fail("cannot create output file");
   }
@@ -115,10 +121,10 @@ void encodeArray(EncodedArray& array, Spool& spool, const VtuWriteOptions& optio
 
   std::vector<std::uint64_t> header;
   if (options.compress) {
-    header.assign(3 + blocks, 0);
-    header[0] = blocks;
-    header[1] = blockBytes;
-    header[2] = blocks == 0 ? 0 : totalBytes - (blocks - 1) * blockBytes;
+    // The three counts first, then room for the block sizes (an assign() and indexing here draws
+    // GCC 12's false -Wnull-dereference at -O3).
+    header = {blocks, blockBytes, blocks == 0 ? 0 : totalBytes - (blocks - 1) * blockBytes};
+    header.resize(3 + blocks, 0);
   } else {
     header.assign(1, totalBytes);
   }

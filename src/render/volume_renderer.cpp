@@ -392,10 +392,8 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
         // Element loops, not copy_n: these short copies would otherwise become memmove calls.
         const float* g = gradientValues + 9 * n;
         for (std::size_t c = 0; c < 9; ++c) cell.flake.value[i][c] = g[c];
-        if (velocityValues != nullptr) {
-          const float* velocity = velocityValues + 3 * n;
-          for (std::size_t c = 0; c < 3; ++c) cell.flake.value[i][9 + c] = velocity[c];
-        }
+        const float* velocity = velocityValues != nullptr ? velocityValues + 3 * n : nullptr;
+        for (std::size_t c = 0; c < 3; ++c) cell.flake.value[i][9 + c] = velocity != nullptr ? velocity[c] : 0.0f;
       }
     }
     const TrilinearMap map(cell.x);

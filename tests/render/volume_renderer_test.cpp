@@ -64,7 +64,7 @@ TEST(InverseTrilinear, ChordRefinementFromTheAffineStartMeetsTheSampleTolerance)
       x[i] = Vec3d(c[0] + bend * c[1] * c[2], c[1] + 0.5 * bend * c[0], c[2] * (1.0 + bend * c[0] * c[1]));
     }
     const TrilinearMap map(x);
-    Mat3d inverse;
+    Mat3d inverse = Mat3d::Zero();
     ASSERT_TRUE(map.inverseJacobian(Vec3d::Constant(0.5), inverse));
     const Vec3d centreImage = map.point(Vec3d::Constant(0.5));
     std::mt19937 rng(3);
