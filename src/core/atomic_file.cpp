@@ -14,23 +14,24 @@ namespace {
 
 std::string systemReason() { return std::strerror(errno); }
 
-std::filesystem::path temporaryNameFor(const std::filesystem::path& target) {
-  // Same directory as the target, so the final rename never crosses a file system.
+}  // namespace
+
+std::filesystem::path siblingScratchPath(const std::filesystem::path& target, std::string_view kind) {
   std::random_device device;
   // Built by appending: GCC 12 at -O3 reports a false -Wrestrict for "literal" + std::string.
   std::string name = ".";
   name += target.filename().string();
-  name += ".tmp.";
+  name += '.';
+  name += kind;
+  name += '.';
   name += std::to_string(::getpid());
   name += '.';
   name += std::to_string(device() % 1000000u);
   return target.parent_path() / name;
 }
 
-}  // namespace
-
 AtomicOutputFile::AtomicOutputFile(std::filesystem::path target)
-    : target_(std::move(target)), temporary_(temporaryNameFor(target_)) {
+    : target_(std::move(target)), temporary_(siblingScratchPath(target_, "tmp")) {
   file_ = std::fopen(temporary_.c_str(), "wb");
   if (file_ == nullptr)
     throwInputError(target_.string(), "", "cannot create output file: " + systemReason());

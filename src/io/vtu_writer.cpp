@@ -1,6 +1,5 @@
 #include "vrf/io/vtu_writer.h"
 
-#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -9,7 +8,6 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <random>
 #include <string_view>
 
 #include "vrf/core/atomic_file.h"
@@ -34,15 +32,7 @@ std::string systemReason() { return std::strerror(errno); }
 class Spool {
  public:
   explicit Spool(const std::filesystem::path& target) : target_(target) {
-    std::random_device device;
-    // Built by appending: GCC 12 at -O3 reports a false -Wrestrict for "literal" + std::string.
-    std::string name = ".";
-    name += target.filename().string();
-    name += ".spool.";
-    name += std::to_string(::getpid());
-    name += '.';
-    name += std::to_string(device() % 1000000u);
-    path_ = target.parent_path() / name;
+    path_ = siblingScratchPath(target, "spool");
     file_ = std::fopen(path_.c_str(), "w+b");
     if (file_ == nullptr) fail("cannot create output file");
   }

@@ -6,8 +6,13 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
 
 namespace vrf {
+
+/// A hidden, unique path beside `target` for scratch data of the given kind:
+/// DIR/.NAME.KIND.PID.RANDOM. Same directory, so a final rename never crosses a file system.
+std::filesystem::path siblingScratchPath(const std::filesystem::path& target, std::string_view kind);
 
 /// A file that becomes visible at its final path only when commit() succeeds. If the object is
 /// destroyed without commit() (an exception, an error), the temporary file is removed.
