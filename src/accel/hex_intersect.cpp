@@ -52,12 +52,8 @@ CellGeometry::CellGeometry(const mesh::HexMesh& mesh) : mesh_(&mesh) {
         code[index / 6u] |= bits << (10u * (index % 6u));
       }
       for (unsigned face = 0; face < 6; ++face) {
-        // The face is split along the diagonal through its lowest-ranked node (faceTriangle).
-        const auto& q = kHexFaces[face];
-        unsigned lowest = 0;
-        for (unsigned i = 1; i < 4; ++i)
-          if (nodeRank(ranks, q[i]) < nodeRank(ranks, q[lowest])) lowest = i;
-        if ((lowest & 1u) != 0) code[face / 3u] |= std::uint64_t{1} << (kDiagonalShift + face % 3u);
+        if ((faceSplitCorner(ranks, face) & 1u) != 0)
+          code[face / 3u] |= std::uint64_t{1} << (kDiagonalShift + face % 3u);
       }
       triangleCodes_[c] = code;
     }

@@ -270,8 +270,8 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   const Vec3d v = -cameraRay.direction;  // toward the eye
   const bool headlight = p.light == LightKind::Headlight;
   const Vec3d l = headlight ? v : p.lightDirection;
-  // With a headlight the half vector is the view direction itself; saying so exactly lets the
-  // oriented shading below evaluate one facing term for extinction, diffuse and specular.
+  // With a headlight the light and the half vector are the view direction itself: the shading
+  // below then evaluates the view's response once for extinction and diffuse light.
   const Vec3d h = headlight ? v : orientation::referenceDirection(orientation::ReferenceDirection::Half, l, v);
   const bool glossyAlongLight = p.model == VisualModel::Eigen && p.eigenDirection == orientation::ReferenceDirection::Light;
   const Vec3d& glossyDirection = glossyAlongLight ? l : h;
@@ -313,22 +313,9 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
       o.color = p.albedo * p.ambient + tint * intensity;
       return o;
     }
-    if (s.wTumbling == 0.0) {
-      // ORIENTED/ISO blend (every tensor-method state): the responses of §3.3 without the
-      // tumbling term, sharing the facing term wherever two directions coincide.
-      const double isoResponse = 0.5 * s.wIso;
-      const double facingView = std::abs(s.normal.dot(v));
-      const double facingLight = headlight ? facingView : std::abs(s.normal.dot(l));
-      const double facingGlossy = headlight && !glossyAlongLight ? facingView : std::abs(s.normal.dot(glossyDirection));
-      o.sigma = p.sigma0 * (s.wOriented * facingView + isoResponse);
-      double glossy = s.wIso * p.lobe.isoValue;
-      if (s.wOriented != 0.0) glossy += s.wOriented * orientation::lobePower(facingGlossy, p.lobe);
-      const double intensity = p.diffuse * (s.wOriented * facingLight + isoResponse) + p.specular * glossy;
-      o.color = p.albedo * p.ambient + tint * intensity;
-      return o;
-    }
-    o.sigma = p.sigma0 * orientation::response(s, v);
-    const double diffuse = p.diffuse * orientation::response(s, l);
+    const double facingView = orientation::response(s, v);
+    o.sigma = p.sigma0 * facingView;
+    const double diffuse = p.diffuse * (headlight ? facingView : orientation::response(s, l));
     const double specular = p.specular * orientation::glossyResponse(s, glossyDirection, p.lobe);
     o.color = p.albedo * p.ambient + tint * (diffuse + specular);
     return o;

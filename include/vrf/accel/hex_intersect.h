@@ -98,15 +98,23 @@ struct SortedTriangle {
 /// Rank of local node `node` in a rank code.
 inline unsigned nodeRank(std::uint32_t rankCode, unsigned node) { return (rankCode >> (3u * node)) & 7u; }
 
-/// Triangle `which` (0 or 1) of face `face` of a cell with the given rank code. The face is split
-/// along the diagonal through its lowest-ranked node n0: triangles (n0, n1, n2) and (n0, n2, n3) in
-/// the face's outward cyclic order starting at n0.
-inline SortedTriangle faceTriangle(std::uint32_t rankCode, unsigned face, unsigned which) {
+/// Position (0..3, in kHexFaces order) of the lowest-ranked node of face `face`: the face is split
+/// along the diagonal from it, (q0, q2) for an even position, (q1, q3) for an odd one.
+inline unsigned faceSplitCorner(std::uint32_t rankCode, unsigned face) {
   const auto& q = kHexFaces[face];
   unsigned c0 = 0;
   for (unsigned i = 1; i < 4; ++i) {
     if (nodeRank(rankCode, q[i]) < nodeRank(rankCode, q[c0])) c0 = i;
   }
+  return c0;
+}
+
+/// Triangle `which` (0 or 1) of face `face` of a cell with the given rank code. The face is split
+/// along the diagonal through its lowest-ranked node n0: triangles (n0, n1, n2) and (n0, n2, n3) in
+/// the face's outward cyclic order starting at n0.
+inline SortedTriangle faceTriangle(std::uint32_t rankCode, unsigned face, unsigned which) {
+  const auto& q = kHexFaces[face];
+  const unsigned c0 = faceSplitCorner(rankCode, face);
   std::uint8_t v[3] = {q[c0], q[(c0 + 1u + which) & 3u], q[(c0 + 2u + which) & 3u]};
   // Three-element sort by rank, counting swaps for the parity.
   bool odd = false;
@@ -203,16 +211,18 @@ inline constexpr int kMaxCellHits = 12;
 /// Most intervals one cell can produce along one ray (a folded cell is entered up to 6 times).
 inline constexpr int kMaxCellIntervals = 6;
 
+/// The lower and higher local node of each hex-edge slot 0..11 (the edges of mesh::kHexEdges).
+inline constexpr std::uint8_t kCellEdgeNodes[12][2] = {{0, 1}, {1, 2}, {2, 3}, {0, 3}, {4, 5}, {5, 6},
+                                                       {6, 7}, {4, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+
 /// The 18 edges of a cell's triangulation: its 12 hex edges (slots 0..11) and one diagonal per
 /// face (slot 12 + face). kCellEdgeSlot[i][j] is the slot of local nodes i, j (either order; both
 /// possible diagonals of a face share its slot, since a cell uses one of them).
 inline constexpr auto kCellEdgeSlot = [] {
   std::array<std::array<std::uint8_t, 8>, 8> slot{};
-  constexpr std::uint8_t edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
-                                         {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   for (std::uint8_t e = 0; e < 12; ++e) {
-    slot[edges[e][0]][edges[e][1]] = e;
-    slot[edges[e][1]][edges[e][0]] = e;
+    slot[kCellEdgeNodes[e][0]][kCellEdgeNodes[e][1]] = e;
+    slot[kCellEdgeNodes[e][1]][kCellEdgeNodes[e][0]] = e;
   }
   for (std::uint8_t f = 0; f < 6; ++f) {
     const auto& q = kHexFaces[f];
@@ -221,10 +231,6 @@ inline constexpr auto kCellEdgeSlot = [] {
   }
   return slot;
 }();
-
-/// The lower and higher local node of each hex-edge slot 0..11.
-inline constexpr std::uint8_t kCellEdgeNodes[12][2] = {{0, 1}, {1, 2}, {2, 3}, {0, 3}, {4, 5}, {5, 6},
-                                                       {6, 7}, {4, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
 
 /// Intersects the ray with the 12 triangles of `cell`; writes the hits in face order to `hits`
 /// and returns their number; with kExitsOnly, only the hits where the ray leaves the cell.

@@ -61,9 +61,13 @@ struct OrientationState {
 /// Angular response P(d) = orientation average of |n.d| for unit d (§3.3):
 /// ORIENTED |n.d|, TUMBLING (2/pi) sqrt(1 - (a.d)^2), ISO 1/2, blended by the weights.
 inline double response(const OrientationState& s, const Vec3d& d) {
-  const double ad = s.axis.dot(d);
-  const double tumbling = std::numbers::inv_pi * 2.0 * std::sqrt(std::max(0.0, 1.0 - ad * ad));
-  return s.wOriented * std::abs(s.normal.dot(d)) + s.wTumbling * tumbling + s.wIso * 0.5;
+  // The tumbling term only where it has weight (never for the tensor method): it costs a sqrt.
+  double value = s.wOriented * std::abs(s.normal.dot(d));
+  if (s.wTumbling != 0.0) {
+    const double ad = s.axis.dot(d);
+    value += s.wTumbling * (std::numbers::inv_pi * 2.0 * std::sqrt(std::max(0.0, 1.0 - ad * ad)));
+  }
+  return value + s.wIso * 0.5;
 }
 
 /// The constants of a glossy lobe |n.d|^p, computed once per render (no tgamma per sample).
@@ -95,14 +99,9 @@ inline double wholePower(double x, unsigned n) {
   return result;
 }
 
-/// x^p for x >= 0: repeated squaring when p is a small whole number, std::pow otherwise.
-inline double lobePower(double x, double p) {
-  if (p >= 1.0 && p <= 64.0 && p == std::floor(p)) return wholePower(x, static_cast<unsigned>(p));
-  return std::pow(x, p);
-}
-
-/// x^p for the lobe's exponent, its kind decided once when the lobe was made (per sample, the
-/// test of lobePower(x, p) would cost a floor() call on targets without SSE4.1).
+/// x^p (x >= 0) for the lobe's exponent: repeated squaring when p is a small whole number,
+/// std::pow otherwise, decided once when the lobe was made (per sample, the test would cost a
+/// floor() call on targets without SSE4.1).
 inline double lobePower(double x, const GlossyLobe& lobe) {
   return lobe.wholeExponent != 0 ? wholePower(x, lobe.wholeExponent) : std::pow(x, lobe.p);
 }
@@ -110,13 +109,15 @@ inline double lobePower(double x, const GlossyLobe& lobe) {
 /// Glossy response P_p(d) = orientation average of |n.d|^p (§3.3):
 /// ORIENTED |n.d|^p, TUMBLING c_p (1 - (a.d)^2)^(p/2), ISO 1/(p+1).
 inline double glossyResponse(const OrientationState& s, const Vec3d& d, const GlossyLobe& lobe) {
-  const double ad = s.axis.dot(d);
-  const double sin2 = std::max(0.0, 1.0 - ad * ad);
   // Only evaluate the terms whose weight is non-zero: pow() dominates the per-sample cost, and
   // integer exponents (the default p = 20) use exact repeated squaring instead.
   double value = s.wIso * lobe.isoValue;
   if (s.wOriented != 0.0) value += s.wOriented * lobePower(std::abs(s.normal.dot(d)), lobe);
-  if (s.wTumbling != 0.0) value += s.wTumbling * lobe.tumblingScale * lobePower(std::sqrt(sin2), lobe);
+  if (s.wTumbling != 0.0) {
+    const double ad = s.axis.dot(d);
+    const double sin2 = std::max(0.0, 1.0 - ad * ad);
+    value += s.wTumbling * lobe.tumblingScale * lobePower(std::sqrt(sin2), lobe);
+  }
   return value;
 }
 

@@ -43,13 +43,6 @@ class TrilinearMap {
         a6_(x[7] - x[3] - x[4] + x[0]),
         a7_(x[6] - x[2] - x[5] - x[7] + x[1] + x[3] + x[4] - x[0]) {}
 
-  /// Monomial coefficient a_i, i in 0..7, of x = a0 + a1 r + a2 s + a3 t + a4 rs + a5 rt + a6 st
-  /// + a7 rst.
-  const Vec3d& coefficient(int i) const {
-    const Vec3d* all[8] = {&a0_, &a1_, &a2_, &a3_, &a4_, &a5_, &a6_, &a7_};
-    return *all[i];
-  }
-
   /// x(xi).
   Vec3d point(const Vec3d& xi) const {
     const double r = xi.x(), s = xi.y(), t = xi.z();
@@ -68,10 +61,8 @@ class TrilinearMap {
 
   /// (dx/dxi)^-1 at xi by the adjugate; false (inverse untouched) where the map is singular.
   bool inverseJacobian(const Vec3d& xi, Mat3d& inverse) const {
-    const Mat3d j = jacobian(xi);
-    const Vec3d c0 = j.col(0), c1 = j.col(1), c2 = j.col(2);
-    const Vec3d r0 = c1.cross(c2), r1 = c2.cross(c0), r2 = c0.cross(c1);
-    const double det = c0.dot(r0);
+    Vec3d r0, r1, r2;
+    const double det = adjugateRows(xi, r0, r1, r2);
     if (!(std::abs(det) > 0.0)) return false;
     const double scale = 1.0 / det;
     inverse.row(0) = scale * r0.transpose();
@@ -108,29 +99,20 @@ class TrilinearMap {
     return -1;
   }
 
-  /// Solves x(xi) = p by Newton from the start value in `xi` (a prediction from the previous
-  /// sample). Returns the iterations used, or -1 if Newton did not converge (xi then holds the
-  /// clamped last iterate). The result is clamped to [0,1]^3: callers only ask for points inside
-  /// the cell. If `inverse` is given it receives (dx/dxi)^-1 at the solution, which lets the
-  /// caller predict the next sample: xi_next ≈ xi + inverse · (p_next - p).
-  int solve(const Vec3d& p, Vec3d& xi, Mat3d* inverse = nullptr) const {
+  /// Solves x(xi) = p by Newton from the start value in `xi`. Returns the iterations used, or -1
+  /// if Newton did not converge (xi then holds the clamped last iterate). The result is clamped to
+  /// [0,1]^3: callers only ask for points inside the cell.
+  int solve(const Vec3d& p, Vec3d& xi) const {
     for (int iteration = 1; iteration <= kInverseMapMaxIterations; ++iteration) {
-      const Mat3d j = jacobian(xi);
       // Cramer's rule through the adjugate: a valid cell has det > 0 everywhere inside.
-      const Vec3d c0 = j.col(0), c1 = j.col(1), c2 = j.col(2);
-      const Vec3d r0 = c1.cross(c2), r1 = c2.cross(c0), r2 = c0.cross(c1);
-      const double det = c0.dot(r0);
+      Vec3d r0, r1, r2;
+      const double det = adjugateRows(xi, r0, r1, r2);
       if (!(std::abs(det) > 0.0)) return -1;
       const Vec3d residual = point(xi) - p;
       const Vec3d step = Vec3d(r0.dot(residual), r1.dot(residual), r2.dot(residual)) / det;
       if (!step.allFinite()) return -1;
       xi = (xi - step).cwiseMax(-kInverseMapMargin).cwiseMin(1.0 + kInverseMapMargin);
       if (step.cwiseAbs().maxCoeff() < kInverseMapTolerance) {
-        if (inverse != nullptr) {
-          inverse->row(0) = r0.transpose() / det;
-          inverse->row(1) = r1.transpose() / det;
-          inverse->row(2) = r2.transpose() / det;
-        }
         xi = xi.cwiseMax(0.0).cwiseMin(1.0);
         return iteration;
       }
@@ -140,6 +122,16 @@ class TrilinearMap {
   }
 
  private:
+  /// Rows r0, r1, r2 of the adjugate of dx/dxi at xi (det · inverse); returns the determinant.
+  double adjugateRows(const Vec3d& xi, Vec3d& r0, Vec3d& r1, Vec3d& r2) const {
+    const Mat3d j = jacobian(xi);
+    const Vec3d c0 = j.col(0), c1 = j.col(1), c2 = j.col(2);
+    r0 = c1.cross(c2);
+    r1 = c2.cross(c0);
+    r2 = c0.cross(c1);
+    return c0.dot(r0);
+  }
+
   Vec3d a0_, a1_, a2_, a3_, a4_, a5_, a6_, a7_;
 };
 
