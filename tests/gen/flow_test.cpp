@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "support/error_capture.h"
 #include "vrf/core/error.h"
 #include "vrf/gen/flow.h"
 
@@ -282,12 +283,7 @@ TEST(Flows, HillVelocityIsContinuousAndStokesIsNoSlip) {
 }
 
 std::string errorOf(const std::string& name, const FlowParameters& parameters) {
-  try {
-    makeFlow(name, parameters);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::inputErrorOf([&] { makeFlow(name, parameters); });
 }
 
 TEST(Flows, BadNamesAndParametersAreOneLineInputErrors) {
@@ -304,9 +300,9 @@ TEST(Flows, BadNamesAndParametersAreOneLineInputErrors) {
   EXPECT_NE(errorOf("linear", {{"J0", "1,2,3"}}).find("expected 9"), std::string::npos);
   EXPECT_NE(errorOf("stokes-sphere", {{"Router", "0.5"}}).find("larger than a"), std::string::npos);
   EXPECT_NE(errorOf("hill", {{"a", "-1"}}).find("must be > 0"), std::string::npos);
-  EXPECT_EQ(errorOf("couette", {{"eta", "0.5"}, {"R2", "2"}}), "no error");
+  EXPECT_EQ(errorOf("couette", {{"eta", "0.5"}, {"R2", "2"}}), test::kNoInputError);
   EXPECT_NEAR(makeFlow("couette", {{"eta", "0.5"}, {"R2", "2"}})->domain().innerRadius, 1.0, 0.0);
-  for (const std::string& n : flowNames()) EXPECT_EQ(errorOf(n, {}), "no error") << n;
+  for (const std::string& n : flowNames()) EXPECT_EQ(errorOf(n, {}), test::kNoInputError) << n;
   EXPECT_EQ(flowNames().size(), flowCatalog().size());
   EXPECT_EQ(flowNames().size(), 9u);
 }

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <set>
 
+#include "support/temp_directory.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/gen/generator.h"
@@ -324,8 +325,8 @@ TEST(Generator, Float64KeepsDoubleCoordinates) {
 }
 
 TEST(Generator, WrittenFileReadsBackAsTheInMemoryMesh) {
-  const fs::path dir = fs::temp_directory_path() / ("vrf_generator_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::TemporaryDirectory scratch("generator");
+  const fs::path& dir = scratch.path();
   GenerateOptions o;
   o.flow = "burgers";
   o.resolution = std::array<int, 3>{6, 5, 4};
@@ -345,8 +346,7 @@ TEST(Generator, WrittenFileReadsBackAsTheInMemoryMesh) {
       EXPECT_EQ(a->values, expected.pointData.find(name)->values);
     }
   }
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
-  fs::remove_all(dir);
+  EXPECT_EQ(scratch.entryCount(), 1u);
 }
 
 }  // namespace

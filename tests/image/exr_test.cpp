@@ -1,13 +1,14 @@
 #include "vrf/image/exr.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
+#include "support/error_capture.h"
+#include "support/temp_directory.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 
@@ -19,14 +20,6 @@ namespace fs = std::filesystem;
 // A fresh directory per test, removed afterwards.
 class ExrFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("vrf_exr_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::vector<std::string> listing() const {
     std::vector<std::string> names;
@@ -35,7 +28,8 @@ class ExrFile : public ::testing::Test {
     return names;
   }
 
-  fs::path dir_;
+  test::TemporaryDirectory scratch_{"exr"};
+  const fs::path dir_ = scratch_.path();
 };
 
 // 5 x 3 pixels, RGBA plus "depth" and "samples", holding awkward floats.
@@ -49,15 +43,6 @@ Image awkwardImage() {
   for (int c = 0; c < image.channelCount(); ++c)
     for (float& v : image.plane(c)) v = values[k++ % std::size(values)] * static_cast<float>(c + 1);
   return image;
-}
-
-std::string errorOf(const std::function<void()>& body) {
-  try {
-    body();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
 }
 
 TEST_F(ExrFile, FloatRoundTripIsBitExactForEveryCompression) {
@@ -129,7 +114,7 @@ TEST_F(ExrFile, StringAttributesRoundTrip) {
 TEST_F(ExrFile, BadAttributeNamesAreInputErrors) {
   ExrOptions options;
   options.attributes = {{"", "x"}};
-  EXPECT_NE(errorOf([&] { writeExr(Image(1, 1), dir_ / "bad.exr", options); }).find("bad.exr: cannot encode EXR: "),
+  EXPECT_NE(test::inputErrorOf([&] { writeExr(Image(1, 1), dir_ / "bad.exr", options); }).find("bad.exr: cannot encode EXR: "),
             std::string::npos);
   options.attributes = {{"compression", "fast"}};  // a required attribute of another type
   EXPECT_THROW(writeExr(Image(1, 1), dir_ / "bad.exr", options), InputError);
@@ -149,7 +134,7 @@ TEST_F(ExrFile, AtomicWriteLeavesOnlyTheTargetAndReplacesIt) {
 
 TEST_F(ExrFile, WriteIntoMissingDirectoryThrowsNamingThePathAndLeavesNothing) {
   const fs::path path = dir_ / "no" / "such" / "frame.exr";
-  const std::string message = errorOf([&] { writeExr(Image(2, 2), path); });
+  const std::string message = test::inputErrorOf([&] { writeExr(Image(2, 2), path); });
   EXPECT_EQ(message.rfind(path.string() + ": cannot create output file: ", 0), 0u) << message;
   EXPECT_TRUE(listing().empty());
 }
@@ -162,14 +147,14 @@ TEST_F(ExrFile, TruncatedMissingAndGarbageFilesAreOneLineInputErrors) {
   for (std::size_t size : {std::size_t{0}, std::size_t{3}, std::size_t{40}, bytes.size() / 2, bytes.size() - 1}) {
     const fs::path path = dir_ / ("cut" + std::to_string(size) + ".exr");
     std::ofstream(path, std::ios::binary) << bytes.substr(0, size);
-    const std::string message = errorOf([&] { readExr(path); });
+    const std::string message = test::inputErrorOf([&] { readExr(path); });
     EXPECT_EQ(message.rfind(path.string() + ": ", 0), 0u) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
   const fs::path garbage = dir_ / "garbage.exr";
   std::ofstream(garbage, std::ios::binary) << std::string(200, 'x');
-  EXPECT_EQ(errorOf([&] { readExr(garbage); }).rfind(garbage.string() + ": cannot read EXR: ", 0), 0u);
-  EXPECT_EQ(errorOf([&] { readExr(dir_ / "missing.exr"); }).rfind((dir_ / "missing.exr").string() + ": cannot open", 0), 0u);
+  EXPECT_EQ(test::inputErrorOf([&] { readExr(garbage); }).rfind(garbage.string() + ": cannot read EXR: ", 0), 0u);
+  EXPECT_EQ(test::inputErrorOf([&] { readExr(dir_ / "missing.exr"); }).rfind((dir_ / "missing.exr").string() + ": cannot open", 0), 0u);
 }
 
 TEST_F(ExrFile, CorruptedPixelDataIsAnInputErrorNotACrash) {

@@ -1,11 +1,11 @@
 #include "vrf/image/image_file.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
+#include "support/temp_directory.h"
 #include "vrf/core/error.h"
 #include "vrf/image/png.h"
 #include "vrf/image/ppm.h"
@@ -16,8 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(ImageFile, RecognisesFormatsByContentNotExtension) {
-  const fs::path dir = fs::temp_directory_path() / ("vrf_image_file_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::TemporaryDirectory scratch("image-file");
+  const fs::path& dir = scratch.path();
   Image image(2, 1);
   image.fill(0.5f);
   image.addChannel("depth", 3.0f);
@@ -42,7 +42,6 @@ TEST(ImageFile, RecognisesFormatsByContentNotExtension) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), (dir / "frame.txt").string() + ": unknown image format (expected EXR, PNG, TIFF or binary PPM)");
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

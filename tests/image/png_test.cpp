@@ -1,12 +1,13 @@
 #include "vrf/image/png.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "support/error_capture.h"
+#include "support/temp_directory.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 
@@ -73,25 +74,9 @@ std::vector<int> codesOf(const Image& image, int c, float maxCode) {
 
 class PngFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("vrf_png_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  test::TemporaryDirectory scratch_{"png"};
+  const fs::path dir_ = scratch_.path();
 };
-
-std::string errorOf(const std::function<void()>& body) {
-  try {
-    body();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 // Pixels (x, 0) hold linear value values[x] in R, G, B; the bottom row is all 1.
 Image twoRows(const std::vector<float>& values) {
@@ -172,14 +157,14 @@ TEST(PngDecode, ExpandsGrayAlphaPaletteAndLowBitDepths) {
 TEST(PngDecode, TruncatedOrCorruptBytesAreOneLineInputErrors) {
   const std::string whole(bytesOf(kInterlaced, sizeof kInterlaced));
   for (std::size_t size = 0; size < whole.size(); ++size) {
-    const std::string message = errorOf([&] { decodePng(whole.substr(0, size), "cut.png"); });
+    const std::string message = test::inputErrorOf([&] { decodePng(whole.substr(0, size), "cut.png"); });
     EXPECT_EQ(message.rfind("cut.png: ", 0), 0u) << size << ": " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos);
   }
   std::string corrupt = whole;
   corrupt[corrupt.size() - 20] ^= 0x40;  // inside IDAT: the CRC no longer matches
-  EXPECT_EQ(errorOf([&] { decodePng(corrupt, "crc.png"); }).rfind("crc.png: pixels: cannot read PNG: ", 0), 0u);
-  EXPECT_EQ(errorOf([&] { decodePng("GIF89a....", "x.png"); }), "x.png: not a PNG file (bad signature)");
+  EXPECT_EQ(test::inputErrorOf([&] { decodePng(corrupt, "crc.png"); }).rfind("crc.png: pixels: cannot read PNG: ", 0), 0u);
+  EXPECT_EQ(test::inputErrorOf([&] { decodePng("GIF89a....", "x.png"); }), "x.png: not a PNG file (bad signature)");
 }
 
 TEST_F(PngFile, TruncatedOrMissingFileNamesThePath) {
@@ -187,13 +172,13 @@ TEST_F(PngFile, TruncatedOrMissingFileNamesThePath) {
   writePngPreview(twoRows({0.5f, 0.25f, 1.0f}), path);
   const std::string bytes = readWholeFile(path);
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 15);
-  EXPECT_EQ(errorOf([&] { readPng(path); }).rfind(path.string() + ": ", 0), 0u);
-  EXPECT_EQ(errorOf([&] { readPng(dir_ / "none.png"); }).rfind((dir_ / "none.png").string() + ": cannot open", 0), 0u);
+  EXPECT_EQ(test::inputErrorOf([&] { readPng(path); }).rfind(path.string() + ": ", 0), 0u);
+  EXPECT_EQ(test::inputErrorOf([&] { readPng(dir_ / "none.png"); }).rfind((dir_ / "none.png").string() + ": cannot open", 0), 0u);
 }
 
 TEST_F(PngFile, FailedWriteThrowsNamingThePathAndLeavesNothing) {
   const fs::path path = dir_ / "missing" / "preview.png";
-  EXPECT_EQ(errorOf([&] { writePngPreview(Image(2, 2), path); }).rfind(path.string() + ": cannot create output file", 0), 0u);
+  EXPECT_EQ(test::inputErrorOf([&] { writePngPreview(Image(2, 2), path); }).rfind(path.string() + ": cannot create output file", 0), 0u);
   EXPECT_TRUE(fs::is_empty(dir_));
 }
 

@@ -1,25 +1,17 @@
 #include "vrf/image/ppm.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 
+#include "support/error_capture.h"
+#include "support/temp_directory.h"
 #include "vrf/core/error.h"
 
 namespace vrf::image {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string errorOf(const std::function<void()>& body) {
-  try {
-    body();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 TEST(Ppm, EncodesPreviewCodesAsP6) {
   Image image(2, 1);
@@ -35,13 +27,13 @@ TEST(Ppm, EncodesPreviewCodesAsP6) {
 }
 
 TEST(Ppm, WriteReadRoundTripGivesCodesOverMaxval) {
-  const fs::path path = fs::temp_directory_path() / ("vrf_ppm_test_" + std::to_string(::getpid()) + ".ppm");
+  const test::TemporaryDirectory dir("ppm");
+  const fs::path path = dir / "round-trip.ppm";
   Image image(3, 2);
   image.fill(0, 0.5f);
   image.at(2, 1, 2) = 1.0f;
   writePpm(image, path);
   const Image back = readPpm(path);
-  fs::remove(path);
   ASSERT_EQ(back.channelNames(), (std::vector<std::string>{"R", "G", "B"}));
   ASSERT_EQ(back.width(), 3);
   ASSERT_EQ(back.height(), 2);
@@ -61,15 +53,15 @@ TEST(Ppm, ParsesCommentsAnyMaxvalAndSixteenBits) {
 }
 
 TEST(Ppm, MalformedOrTruncatedFilesAreOneLineInputErrors) {
-  EXPECT_EQ(errorOf([] { decodePpm("P3\n1 1\n255\n0 0 0", "a.ppm"); }), "a.ppm: not a binary PPM file (expected P6)");
-  EXPECT_EQ(errorOf([] { decodePpm("P6\n2 1\n255\nabc", "a.ppm"); }),
+  EXPECT_EQ(test::inputErrorOf([] { decodePpm("P3\n1 1\n255\n0 0 0", "a.ppm"); }), "a.ppm: not a binary PPM file (expected P6)");
+  EXPECT_EQ(test::inputErrorOf([] { decodePpm("P6\n2 1\n255\nabc", "a.ppm"); }),
             "a.ppm: pixels: file is truncated: expected 6 raster bytes, found 3");
-  EXPECT_EQ(errorOf([] { decodePpm("P6\n2", "a.ppm"); }), "a.ppm: header: expected height");
-  EXPECT_EQ(errorOf([] { decodePpm("P6\n1 1\n70000\n", "a.ppm"); }), "a.ppm: header: maxval must be 1..65535");
-  EXPECT_EQ(errorOf([] { decodePpm("P6\n1 1\n255", "a.ppm"); }), "a.ppm: header: expected one whitespace byte after maxval");
-  EXPECT_EQ(errorOf([] { decodePpm(std::string("P6\n1 1\n10\n\x0b\x00\x00", 13), "a.ppm"); }), "a.ppm: pixels: sample 11 exceeds maxval");
-  EXPECT_EQ(errorOf([] { decodePpm("P6\n99999999 99999999\n255\n", "a.ppm"); }).rfind("a.ppm: header: image size", 0), 0u);
-  EXPECT_EQ(errorOf([] { decodePpm("P6\n1234567890 1\n255\n", "a.ppm"); }), "a.ppm: header: width is too large");
+  EXPECT_EQ(test::inputErrorOf([] { decodePpm("P6\n2", "a.ppm"); }), "a.ppm: header: expected height");
+  EXPECT_EQ(test::inputErrorOf([] { decodePpm("P6\n1 1\n70000\n", "a.ppm"); }), "a.ppm: header: maxval must be 1..65535");
+  EXPECT_EQ(test::inputErrorOf([] { decodePpm("P6\n1 1\n255", "a.ppm"); }), "a.ppm: header: expected one whitespace byte after maxval");
+  EXPECT_EQ(test::inputErrorOf([] { decodePpm(std::string("P6\n1 1\n10\n\x0b\x00\x00", 13), "a.ppm"); }), "a.ppm: pixels: sample 11 exceeds maxval");
+  EXPECT_EQ(test::inputErrorOf([] { decodePpm("P6\n99999999 99999999\n255\n", "a.ppm"); }).rfind("a.ppm: header: image size", 0), 0u);
+  EXPECT_EQ(test::inputErrorOf([] { decodePpm("P6\n1234567890 1\n255\n", "a.ppm"); }), "a.ppm: header: width is too large");
 }
 
 }  // namespace

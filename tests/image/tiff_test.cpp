@@ -4,13 +4,14 @@
 #include "vrf/image/tiff.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 
+#include "support/error_capture.h"
+#include "support/temp_directory.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/image/image_compare.h"
@@ -23,11 +24,6 @@ namespace fs = std::filesystem;
 
 class Tiff : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("vrf_tiff_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path path(const std::string& name) const { return dir_ / name; }
 
   /// w x h with every sample an exact code of a `bits`-bit file: code(x, y, c) / max.
@@ -43,17 +39,9 @@ class Tiff : public ::testing::Test {
     return image;
   }
 
-  fs::path dir_;
+  test::TemporaryDirectory scratch_{"tiff"};
+  const fs::path dir_ = scratch_.path();
 };
-
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
-}
 
 TEST_F(Tiff, EightBitRgbRoundTripsExactly) {
   const Image image = codes(13, 7, 8, false);
@@ -191,11 +179,11 @@ TEST_F(Tiff, CraftedGreyscaleReadsAndUnsupportedLayoutsAreNamed) {
   const Image grey = decodeTiff(craftedTiff(1, 8, 1), "grey.tif");
   EXPECT_EQ(grey.width(), 2);
   EXPECT_EQ(grey.at(1, 0, 2), 64.0f / 255.0f);
-  EXPECT_EQ(messageOf([] { decodeTiff(craftedTiff(0, 8, 1), "white.tif"); }),
+  EXPECT_EQ(test::inputErrorOf([] { decodeTiff(craftedTiff(0, 8, 1), "white.tif"); }),
             "white.tif: header: unsupported TIFF: MinIsWhite greyscale (expected RGB or MinIsBlack greyscale)");
-  EXPECT_EQ(messageOf([] { decodeTiff(craftedTiff(1, 32, 1), "u32.tif"); }),
+  EXPECT_EQ(test::inputErrorOf([] { decodeTiff(craftedTiff(1, 32, 1), "u32.tif"); }),
             "u32.tif: header: unsupported TIFF: 32-bit unsigned samples (expected 8- or 16-bit unsigned or 32-bit float)");
-  EXPECT_EQ(messageOf([] { decodeTiff(craftedTiff(1, 16, 2), "s16.tif"); }),
+  EXPECT_EQ(test::inputErrorOf([] { decodeTiff(craftedTiff(1, 16, 2), "s16.tif"); }),
             "s16.tif: header: unsupported TIFF: 16-bit signed integer samples (expected 8- or 16-bit unsigned or 32-bit float)");
 }
 
@@ -207,21 +195,21 @@ TEST_F(Tiff, CorruptFilesAreOneLineInputErrors) {
   };
   // Cut anywhere: the directory or the strip is lost.
   for (const std::size_t keep : {std::size_t{4}, std::size_t{9}, bytes.size() / 2, bytes.size() - 3}) {
-    const std::string message = messageOf([&] { decodeTiff(std::string_view(bytes).substr(0, keep), "cut.tif"); });
+    const std::string message = test::inputErrorOf([&] { decodeTiff(std::string_view(bytes).substr(0, keep), "cut.tif"); });
     EXPECT_TRUE(isOneLineAbout(message, "cut.tif")) << keep << ": " << message;
   }
   // The first IFD offset points past the end.
   std::string badOffset = bytes;
   badOffset[4] = badOffset[5] = badOffset[6] = '\x7f';
-  EXPECT_TRUE(isOneLineAbout(messageOf([&] { decodeTiff(badOffset, "ifd.tif"); }), "ifd.tif"));
-  EXPECT_EQ(messageOf([] { decodeTiff("II+\0 not a tiff", "junk.tif"); }), "junk.tif: not a TIFF file (bad signature)");
+  EXPECT_TRUE(isOneLineAbout(test::inputErrorOf([&] { decodeTiff(badOffset, "ifd.tif"); }), "ifd.tif"));
+  EXPECT_EQ(test::inputErrorOf([] { decodeTiff("II+\0 not a tiff", "junk.tif"); }), "junk.tif: not a TIFF file (bad signature)");
   const std::string missing = (dir_ / "missing.tif").string();
-  EXPECT_TRUE(isOneLineAbout(messageOf([&] { readTiff(missing); }), missing));
+  EXPECT_TRUE(isOneLineAbout(test::inputErrorOf([&] { readTiff(missing); }), missing));
   // Through the format dispatch of vrf compare as well.
   {
     std::ofstream(path("short.tif"), std::ios::binary) << bytes.substr(0, 40);
   }
-  EXPECT_TRUE(isOneLineAbout(messageOf([&] { readImageFile(path("short.tif")); }), path("short.tif").string()));
+  EXPECT_TRUE(isOneLineAbout(test::inputErrorOf([&] { readImageFile(path("short.tif")); }), path("short.tif").string()));
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <functional>
 #include <sstream>
 
+#include "support/error_capture.h"
+#include "support/temp_directory.h"
 #include "vrf/core/error.h"
 #include "vrf/io/vtu_reader.h"
 
@@ -14,15 +16,6 @@ namespace vrf::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string messageOf(const std::function<void()>& body) {
-  try {
-    body();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no InputError)";
-}
 
 /// A box of nx x ny x nz unit-spaced cells, cut into slabs along x at the given cell planes; each
 /// slab is a piece that repeats the nodes of the planes it shares with its neighbours.
@@ -170,15 +163,15 @@ TEST(MergePieces, RejectsDifferentArraySets) {
   const SplitBox box;
   std::vector<mesh::HexMesh> pieces = box.pieces(false);
   pieces[2].pointData.find("p")->name = "q";
-  EXPECT_EQ(messageOf([&] { mergePieces(pieces, "set.pvtu"); }),
+  EXPECT_EQ(test::inputErrorOf([&] { mergePieces(pieces, "set.pvtu"); }),
             "set.pvtu: piece 2: has no point array \"p\" (piece 0 has it)");
   pieces = box.pieces(false);
   pieces[1].cellData.find("c")->components = 1;
-  EXPECT_EQ(messageOf([&] { mergePieces(pieces, "set.pvtu"); }),
+  EXPECT_EQ(test::inputErrorOf([&] { mergePieces(pieces, "set.pvtu"); }),
             "set.pvtu: piece 1: cell array \"c\" has 1 components, piece 0 has 2");
   pieces = box.pieces(false);
   pieces[1].cellData.add({"extra", 1, std::vector<float>(pieces[1].cellCount(), 0.0f), ScalarType::Float32});
-  EXPECT_EQ(messageOf([&] { mergePieces(pieces, "set.pvtu"); }),
+  EXPECT_EQ(test::inputErrorOf([&] { mergePieces(pieces, "set.pvtu"); }),
             "set.pvtu: piece 1: has cell array \"extra\" that piece 0 lacks");
 }
 
@@ -229,18 +222,18 @@ TEST(ParsePvtuPieceList, ResolvesAgainstTheDirectory) {
 }
 
 TEST(ParsePvtuPieceList, Errors) {
-  EXPECT_EQ(messageOf([] {
+  EXPECT_EQ(test::inputErrorOf([] {
               parsePvtuPieceList("<VTKFile type=\"PUnstructuredGrid\"><PUnstructuredGrid/></VTKFile>", "a.pvtu");
             }),
             "a.pvtu: PUnstructuredGrid: no <Piece> element");
-  EXPECT_EQ(messageOf([] {
+  EXPECT_EQ(test::inputErrorOf([] {
               parsePvtuPieceList(
                   "<VTKFile type=\"PUnstructuredGrid\"><PUnstructuredGrid>\n<Piece/>"
                   "</PUnstructuredGrid></VTKFile>",
                   "b.pvtu");
             }),
             "b.pvtu: Piece 0 (line 2): missing Source");
-  const std::string message = messageOf([] { parsePvtuPieceList("<VTKFile>\n<a></b></VTKFile>", "c.pvtu"); });
+  const std::string message = test::inputErrorOf([] { parsePvtuPieceList("<VTKFile>\n<a></b></VTKFile>", "c.pvtu"); });
   EXPECT_EQ(message.rfind("c.pvtu: line 2: XML error", 0), 0u) << message;
 }
 
@@ -284,14 +277,7 @@ std::string asciiVtu(const mesh::HexMesh& piece) {
 
 class PvtuFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("vrf_pvtu_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_ / "pieces");
-  }
-  void TearDown() override { fs::remove_all(directory_); }
+  void SetUp() override { fs::create_directories(directory_ / "pieces"); }
 
   fs::path writeSet(bool withIds) {
     std::string pvtu =
@@ -308,7 +294,8 @@ class PvtuFiles : public ::testing::Test {
     return path;
   }
 
-  fs::path directory_;
+  test::TemporaryDirectory scratch_{"pvtu-reader"};
+  const fs::path directory_ = scratch_.path();
 };
 
 TEST_F(PvtuFiles, SplitBoxMergesToTheSingleMeshNodeCount) {
@@ -323,7 +310,7 @@ TEST_F(PvtuFiles, SplitBoxMergesToTheSingleMeshNodeCount) {
 TEST_F(PvtuFiles, MissingPieceNamesPieceAndPvtu) {
   const fs::path path = writeSet(false);
   fs::remove(directory_ / "pieces/box_1.vtu");
-  const std::string message = messageOf([&] { readPvtu(path); });
+  const std::string message = test::inputErrorOf([&] { readPvtu(path); });
   EXPECT_EQ(message.rfind(path.string() + ": piece 1 \"box_1.vtu\": cannot read piece file", 0), 0u) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos);
 }
@@ -331,7 +318,7 @@ TEST_F(PvtuFiles, MissingPieceNamesPieceAndPvtu) {
 TEST_F(PvtuFiles, BrokenPieceNamesThePieceFile) {
   const fs::path path = writeSet(false);
   std::ofstream(directory_ / "pieces/box_2.vtu") << "<VTKFile type=\"UnstructuredGrid\"><UnstructuredGrid/></VTKFile>";
-  const std::string message = messageOf([&] { readPvtu(path); });
+  const std::string message = test::inputErrorOf([&] { readPvtu(path); });
   EXPECT_EQ(message, (directory_ / "pieces/box_2.vtu").string() + ": UnstructuredGrid (line 1): no <Piece> element");
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "support/error_capture.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/mesh/mesh_validation.h"
@@ -27,14 +28,9 @@ mesh::HexMesh parse(const std::string& text, bool* binary = nullptr) {
   return parseVtkLegacy(text, "test.vtk", binary);
 }
 
-/// The message of the InputError that parsing `text` throws ("" if it does not throw one).
+/// The message of the InputError that parsing `text` throws (test::kNoInputError if none).
 std::string parseError(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::inputErrorOf([&] { parse(text); });
 }
 
 /// Test-only emitter of legacy BINARY files: text lines plus big-endian values.

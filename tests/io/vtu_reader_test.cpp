@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/error_capture.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/io/pvtu_reader.h"
@@ -310,15 +311,6 @@ void expectBox(const mesh::HexMesh& mesh) {
   EXPECT_EQ(mesh.cellData.find("count")->sourceType, ScalarType::UInt64);
 }
 
-std::string messageOf(const std::function<void()>& body) {
-  try {
-    body();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no InputError)";
-}
-
 // ---------------------------------------------------------------------------------------------
 // Every encoding combination reads back exactly.
 
@@ -489,7 +481,7 @@ TEST(VtuReader, ErrorInSecondPieceNamesIt) {
   std::string second = text.substr(begin, end - begin);
   second.replace(second.find("8 16"), 4, "8 17");
   text.insert(end, second);
-  const std::string message = messageOf([&] { parseVtu(text, "two.vtu"); });
+  const std::string message = test::inputErrorOf([&] { parseVtu(text, "two.vtu"); });
   EXPECT_EQ(message.rfind("two.vtu: Piece 1 DataArray \"connectivity\" (line ", 0), 0u) << message;
   EXPECT_NE(message.find("holds 16 values, expected 17 (the last offset 17 x 1 components)"), std::string::npos)
       << message;
@@ -512,7 +504,7 @@ TEST(VtuReaderErrors, RejectsZipBombBeforeAllocating) {
   const std::string header = words.word(1) + words.word(1200000000) + words.word(1200000000) + words.word(20);
   const std::string text = appendedHeader(" compressor=\"vtkZLibDataCompressor\"") + header + std::string(20, 'x') +
                            "</AppendedData></VTKFile>";
-  const std::string message = messageOf([&] { parseVtu(text, "bomb.vtu"); });
+  const std::string message = test::inputErrorOf([&] { parseVtu(text, "bomb.vtu"); });
   EXPECT_NE(message.find("bomb.vtu: Points DataArray (line 3): block 0 claims 1200000000 bytes from 20"),
             std::string::npos)
       << message;
@@ -522,7 +514,7 @@ TEST(VtuReaderErrors, RejectsZipBombBeforeAllocating) {
 TEST(VtuReaderErrors, RejectsDeclaredSizeBeyondTheFile) {
   Encoder words({Format::AppendedRaw});
   const std::string text = appendedHeader("") + words.word(1200000000) + "abcd</AppendedData></VTKFile>";
-  const std::string message = messageOf([&] { parseVtu(text, "short.vtu"); });
+  const std::string message = test::inputErrorOf([&] { parseVtu(text, "short.vtu"); });
   EXPECT_NE(message.find("declares 1200000000 bytes but only 4 remain"), std::string::npos) << message;
 }
 
@@ -530,7 +522,7 @@ TEST(VtuReaderErrors, NamesTheArrayAndLine) {
   std::string text = encodeBox({Format::Ascii});
   const std::size_t at = text.find("8 16");
   text.replace(at, 4, "16 8");
-  const std::string message = messageOf([&] { parseVtu(text, "box.vtu"); });
+  const std::string message = test::inputErrorOf([&] { parseVtu(text, "box.vtu"); });
   EXPECT_EQ(message.rfind("box.vtu: DataArray \"offsets\" (line ", 0), 0u) << message;
   EXPECT_NE(message.find("offsets must not decrease: cell 1 ends at 8 after 16"), std::string::npos) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos);
@@ -541,7 +533,7 @@ TEST(VtuReaderErrors, BadZlibBlockIsAnInputError) {
   // Flip bytes inside the appended payload: some array's zlib stream goes bad.
   const std::size_t start = text.find('_', text.find("<AppendedData")) + 1;
   for (std::size_t i = start + 40; i < start + 60; ++i) text[i] = static_cast<char>(text[i] ^ 0x5a);
-  const std::string message = messageOf([&] { parseVtu(text, "box.vtu"); });
+  const std::string message = test::inputErrorOf([&] { parseVtu(text, "box.vtu"); });
   EXPECT_EQ(message.rfind("box.vtu: DataArray \"", 0), 0u) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos);
 }

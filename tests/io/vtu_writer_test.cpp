@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "support/temp_directory.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/io/vtu_reader.h"
@@ -21,26 +22,6 @@ namespace vrf::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// A fresh, empty directory per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("vrf_vtu_writer_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-  std::size_t entries() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
-  }
-
- private:
-  fs::path path_;
-};
 
 /// One DataArray of a decoded file: attributes and the decoded bytes.
 struct DecodedArray {
@@ -170,7 +151,7 @@ void checkSmallGrid(const std::map<std::string, DecodedArray>& arrays) {
 }
 
 TEST(VtuWriter, UncompressedLayoutDecodes) {
-  TempDir dir;
+  const test::TemporaryDirectory dir("vtu-writer");
   const fs::path path = dir.path() / "small.vtu";
   writeVtu(smallGrid(), path, {.compress = false});
   const std::string file = readWholeFile(path);
@@ -183,11 +164,11 @@ TEST(VtuWriter, UncompressedLayoutDecodes) {
   EXPECT_FALSE(compressed);
   checkSmallGrid(arrays);
   EXPECT_EQ(file.substr(file.size() - 30), "\n  </AppendedData>\n</VTKFile>\n");
-  EXPECT_EQ(dir.entries(), 1u);  // the spool is gone
+  EXPECT_EQ(dir.entryCount(), 1u);  // the spool is gone
 }
 
 TEST(VtuWriter, CompressedBlocksDecode) {
-  TempDir dir;
+  const test::TemporaryDirectory dir("vtu-writer");
   const fs::path path = dir.path() / "small.vtu";
   writeVtu(smallGrid(), path, {.compress = true, .compressionLevel = 9, .blockBytes = 64});
   bool compressed = false;
@@ -202,11 +183,11 @@ TEST(VtuWriter, CompressedBlocksDecode) {
   EXPECT_EQ(arrays.at("connectivity").blocks, 2u);
   EXPECT_EQ(arrays.at("types").blocks, 1u);
   EXPECT_EQ(arrays.at("types").lastBlockSize, 2u);
-  EXPECT_EQ(dir.entries(), 1u);
+  EXPECT_EQ(dir.entryCount(), 1u);
 }
 
 TEST(VtuWriter, ManyBatchesAreFilledInIncreasingRangesAndCoverAll) {
-  TempDir dir;
+  const test::TemporaryDirectory dir("vtu-writer");
   VtuGrid g;
   g.points = 10007;  // prime: the last block is partial
   g.cells = 0;
@@ -239,7 +220,7 @@ TEST(VtuWriter, ManyBatchesAreFilledInIncreasingRangesAndCoverAll) {
 }
 
 TEST(VtuWriter, ConnectivityBlocksMayCutCellsAndStillMatch) {
-  TempDir dir;
+  const test::TemporaryDirectory dir("vtu-writer");
   VtuGrid g = smallGrid();
   // 24-byte blocks = 3 ids: blocks start inside cells.
   writeVtu(g, dir.path() / "cut.vtu", {.compress = true, .blockBytes = 24});
@@ -249,17 +230,17 @@ TEST(VtuWriter, ConnectivityBlocksMayCutCellsAndStillMatch) {
 }
 
 TEST(VtuWriter, FailingProducerLeavesNoFiles) {
-  TempDir dir;
+  const test::TemporaryDirectory dir("vtu-writer");
   VtuGrid g = smallGrid();
   g.pointData[0].fill = [](std::uint64_t, std::uint64_t, std::span<std::byte>) { throw InputError("producer failed"); };
   for (const bool compress : {true, false}) {
     EXPECT_THROW(writeVtu(g, dir.path() / "broken.vtu", {.compress = compress}), InputError);
-    EXPECT_EQ(dir.entries(), 0u);
+    EXPECT_EQ(dir.entryCount(), 0u);
   }
 }
 
 TEST(VtuWriter, RejectsInconsistentGridsAndBadPaths) {
-  TempDir dir;
+  const test::TemporaryDirectory dir("vtu-writer");
   VtuGrid g = smallGrid();
   g.pointData[0].tuples = 11;
   try {
@@ -273,7 +254,7 @@ TEST(VtuWriter, RejectsInconsistentGridsAndBadPaths) {
   EXPECT_THROW(writeVtu(g, dir.path() / "bad.vtu"), InputError);
   EXPECT_THROW(writeVtu(smallGrid(), dir.path() / "missing" / "dir" / "x.vtu"), InputError);
   EXPECT_THROW(writeVtu(smallGrid(), dir.path() / "bad.vtu", {.compress = true, .compressionLevel = 0}), InputError);
-  EXPECT_EQ(dir.entries(), 0u);
+  EXPECT_EQ(dir.entryCount(), 0u);
 }
 
 mesh::HexMesh twoCellMesh() {
@@ -318,7 +299,7 @@ void expectSameMesh(const mesh::HexMesh& a, const mesh::HexMesh& b) {
 }
 
 TEST(VtuWriter, HexMeshRoundTripsThroughParseVtuBitwise) {
-  TempDir dir;
+  const test::TemporaryDirectory dir("vtu-writer");
   const mesh::HexMesh original = twoCellMesh();
   for (const bool compress : {true, false}) {
     for (const std::size_t block : {std::size_t{64}, std::size_t{1} << 20}) {
@@ -342,7 +323,7 @@ TEST(VtuWriter, DescribeMeshWritesGlobalNodeIdsAsInt64) {
 }
 
 TEST(VtuWriter, EmptyMeshRoundTrips) {
-  TempDir dir;
+  const test::TemporaryDirectory dir("vtu-writer");
   const mesh::HexMesh empty;
   for (const bool compress : {true, false}) {
     writeVtu(empty, dir.path() / "empty.vtu", {.compress = compress});

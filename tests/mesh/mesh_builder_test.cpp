@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_capture.h"
 #include "vrf/core/error.h"
 #include "vrf/mesh/mesh_validation.h"
 
@@ -13,15 +14,6 @@ std::vector<Vec3f> unitCubeCorners() {
   for (const auto& c : kHexCorner)
     points.emplace_back(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]));
   return points;
-}
-
-std::string messageOf(const std::function<void()>& body) {
-  try {
-    body();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(MeshBuilder, StoresHexahedronNodesInOrder) {
@@ -62,10 +54,10 @@ TEST(MeshBuilder, RejectsOutOfRangeAndNegativeIds) {
   MeshBuilder builder("bad.vtk");
   builder.setPoints(unitCubeCorners());
   const std::vector<std::int64_t> tooLarge{0, 1, 2, 3, 4, 5, 6, 8};
-  EXPECT_EQ(messageOf([&] { builder.addCell(3, 12, tooLarge); }),
+  EXPECT_EQ(test::inputErrorOf([&] { builder.addCell(3, 12, tooLarge); }),
             "bad.vtk: cell 3: node id 8 out of range [0, 8)");
   const std::vector<std::int64_t> negative{0, 1, 2, 3, 4, 5, 6, -1};
-  EXPECT_EQ(messageOf([&] { builder.addCell(4, 12, negative); }),
+  EXPECT_EQ(test::inputErrorOf([&] { builder.addCell(4, 12, negative); }),
             "bad.vtk: cell 4: node id -1 out of range [0, 8)");
 }
 
@@ -73,7 +65,7 @@ TEST(MeshBuilder, RejectsWrongNodeCount) {
   MeshBuilder builder("bad.vtk");
   builder.setPoints(unitCubeCorners());
   const std::vector<std::int64_t> seven{0, 1, 2, 3, 4, 5, 6};
-  EXPECT_EQ(messageOf([&] { builder.addCell(0, 12, seven); }),
+  EXPECT_EQ(test::inputErrorOf([&] { builder.addCell(0, 12, seven); }),
             "bad.vtk: cell 0: VTK_HEXAHEDRON needs 8 nodes, got 7");
 }
 
@@ -87,7 +79,7 @@ TEST(MeshBuilder, RejectsMixedMeshWithCountsPerType) {
   builder.addCell(1, 10, tet);
   builder.addCell(2, 10, tet);
   builder.addCell(3, 13, wedge);
-  EXPECT_EQ(messageOf([&] { builder.finish(); }),
+  EXPECT_EQ(test::inputErrorOf([&] { builder.finish(); }),
             "mixed.vtu: cells: 3 of 4 cells are not hexahedra (2 VTK_TETRA, 1 VTK_WEDGE, 1 "
             "VTK_HEXAHEDRON/VTK_VOXEL); vrf renders hexahedral meshes only");
 }
@@ -98,7 +90,7 @@ TEST(MeshBuilder, RejectsArraysWithWrongTupleCount) {
   const std::vector<std::int64_t> hex{0, 1, 2, 3, 4, 5, 6, 7};
   builder.addCell(0, 12, hex);
   builder.pointData().add(DataArray{"velocity", 3, std::vector<float>(21, 0.0f), ScalarType::Float32});
-  EXPECT_EQ(messageOf([&] { builder.finish(); }),
+  EXPECT_EQ(test::inputErrorOf([&] { builder.finish(); }),
             "arrays.vtu: point array 'velocity': has 7 tuples for 8 points");
 }
 

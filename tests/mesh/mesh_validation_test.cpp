@@ -5,28 +5,16 @@
 #include <cmath>
 #include <limits>
 
+#include "support/test_meshes.h"
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
 
 namespace vrf::mesh {
 namespace {
 
-/// nx*ny*nz unit hexes of a structured grid.
+/// nx*ny*nz unit hexes of a structured grid: node (i, j, k) at (i, j, k).
 HexMesh grid(int nx, int ny, int nz) {
-  HexMesh mesh;
-  const auto id = [&](int i, int j, int k) { return static_cast<NodeId>((k * (ny + 1) + j) * (nx + 1) + i); };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) mesh.points.emplace_back(float(i), float(j), float(k));
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        Hex h{};
-        for (std::size_t c = 0; c < 8; ++c)
-          h[c] = id(i + kHexCorner[c][0], j + kHexCorner[c][1], k + kHexCorner[c][2]);
-        mesh.cells.push_back(h);
-      }
-  return mesh;
+  return test::structuredMesh(nx, ny, nz, [&](double s, double t, double w) { return Vec3d(s * nx, t * ny, w * nz); });
 }
 
 TEST(MeshValidation, CleanGridHasNoProblems) {

@@ -10,26 +10,14 @@
 #include <functional>
 #include <numbers>
 
+#include "support/test_meshes.h"
 #include "vrf/field/gradient.h"
 #include "vrf/field/hex_shape.h"
 
 namespace vrf::orientation {
 namespace {
 
-/// Structured nx x ny x nz hex mesh of the parametric box [0,1]^3 pushed through `map`.
-mesh::HexMesh structuredMesh(int nx, int ny, int nz, const std::function<Vec3d(double, double, double)>& map) {
-  mesh::HexMesh m;
-  const auto id = [&](int i, int j, int k) { return static_cast<mesh::NodeId>((k * (ny + 1) + j) * (nx + 1) + i); };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) m.points.push_back(map(double(i) / nx, double(j) / ny, double(k) / nz).cast<float>());
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        m.cells.push_back({id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
-                           id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)});
-  return m;
-}
+using test::structuredMesh;
 
 /// L4 of vrf-model.md §4.1 with omega = 1: case 2 for alpha < 0, case 3 for alpha > 0.
 Mat3d vortex(double alpha) {

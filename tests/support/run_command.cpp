@@ -22,12 +22,6 @@ std::string slurp(const std::string& path) {
 
 }  // namespace
 
-std::string makeTempDirectory(const std::string& tag) {
-  std::string pattern = (std::filesystem::temp_directory_path() / ("vrf-" + tag + "-XXXXXX")).string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
-
 CommandResult runCommand(const std::string& program, const std::vector<std::string>& arguments) {
   const std::string dir = makeTempDirectory("cmd");
   const std::string outPath = dir + "/out", errPath = dir + "/err";

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "support/temp_directory.h"  // makeTempDirectory, used with runVrf by the CLI tests
+
 namespace vrf::test {
 
 struct CommandResult {
@@ -17,8 +19,5 @@ CommandResult runCommand(const std::string& program, const std::vector<std::stri
 
 /// Runs the vrf executable built with the tests.
 CommandResult runVrf(const std::vector<std::string>& arguments);
-
-/// A fresh empty directory under the system temp directory, removed by the caller if wanted.
-std::string makeTempDirectory(const std::string& tag);
 
 }  // namespace vrf::test

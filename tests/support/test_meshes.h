@@ -1,0 +1,19 @@
+#pragma once
+// Small meshes built in code for the field and orientation tests, where the expected values come
+// from a known map of the parametric box rather than from a file.
+#include <functional>
+
+#include "vrf/core/types.h"
+#include "vrf/mesh/hex_mesh.h"
+
+namespace vrf::test {
+
+/// Maps parametric coordinates (s, t, w) in [0,1]^3 to a world position.
+using ParametricMap = std::function<Vec3d(double, double, double)>;
+
+/// A structured nx x ny x nz hex mesh of the parametric box [0,1]^3 pushed through `map`: node
+/// (i, j, k) has id (k (ny + 1) + j) (nx + 1) + i and sits at map(i/nx, j/ny, k/nz) (stored as
+/// float); cells are in VTK hexahedron order, i fastest. No point or cell data.
+mesh::HexMesh structuredMesh(int nx, int ny, int nz, const ParametricMap& map);
+
+}  // namespace vrf::test
