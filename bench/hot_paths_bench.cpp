@@ -13,7 +13,7 @@
 #include "vrf/parallel/binary_swap.h"
 #include "vrf/parallel/compositing.h"
 #include "vrf/parallel/local_communicator.h"
-#include "vrf/render/inverse_trilinear.h"
+#include "vrf/field/inverse_trilinear.h"
 
 namespace {
 
@@ -55,7 +55,7 @@ BENCHMARK(RayHexInterval);
 
 /// A curved cell and 1024 physical points inside it (the inverse-map benchmarks' input).
 struct CurvedCellTargets {
-  render::TrilinearMap map;
+  field::TrilinearMap map;
   std::vector<Vec3d> targets;
 
   CurvedCellTargets() : map(corners()) {
@@ -75,7 +75,7 @@ struct CurvedCellTargets {
 
 void InverseTrilinearMap(benchmark::State& state) {
   const CurvedCellTargets cell;
-  const render::TrilinearMap& map = cell.map;
+  const field::TrilinearMap& map = cell.map;
   const std::vector<Vec3d>& targets = cell.targets;
   std::size_t i = 0;
   for (auto _ : state) {
@@ -90,7 +90,7 @@ BENCHMARK(InverseTrilinearMap);
 /// The renderer's per-sample location: affine start from the centre, chord steps (refine).
 void ChordRefinedInverseMap(benchmark::State& state) {
   const CurvedCellTargets cell;
-  const render::TrilinearMap& map = cell.map;
+  const field::TrilinearMap& map = cell.map;
   Mat3d inverse = Mat3d::Identity();
   if (!map.inverseJacobian(Vec3d::Constant(0.5), inverse)) state.SkipWithError("singular cell");
   const Vec3d centreImage = map.point(Vec3d::Constant(0.5));
@@ -98,7 +98,7 @@ void ChordRefinedInverseMap(benchmark::State& state) {
   for (auto _ : state) {
     const Vec3d& p = cell.targets[i++ % cell.targets.size()];
     Vec3d xi = Vec3d::Constant(0.5) + inverse * (p - centreImage);
-    if (map.refine(p, xi, inverse, render::kSampleLocationTolerance) < 0) {
+    if (map.refine(p, xi, inverse, field::kSampleLocationTolerance) < 0) {
       xi = Vec3d::Constant(0.5);
       map.solve(p, xi);
     }

@@ -106,9 +106,11 @@ bool clipToBounds(const Ray& ray, const Vec3d& lower, const Vec3d& upper, double
       if (o < lower[axis] || o > upper[axis]) return false;
       continue;
     }
-    const double inv = 1.0 / d;
-    double tNear = (lower[axis] - o) * inv;
-    double tFar = (upper[axis] - o) * inv;
+    // Divided, not multiplied by 1/d: the correctly rounded slab ends (the renderer's region
+    // clip and the traversals' mesh clip are one function, and the renderer's samples were
+    // always bounded by the quotients).
+    double tNear = (lower[axis] - o) / d;
+    double tFar = (upper[axis] - o) / d;
     if (tNear > tFar) std::swap(tNear, tFar);
     t0 = std::max(t0, tNear);
     t1 = std::min(t1, tFar);

@@ -35,6 +35,7 @@
 #include "vrf/accel/ray.h"
 #include "vrf/core/types.h"
 #include "vrf/mesh/hex_mesh.h"
+#include "vrf/mesh/hex_topology.h"
 
 namespace vrf::accel {
 
@@ -211,18 +212,15 @@ inline constexpr int kMaxCellHits = 12;
 /// Most intervals one cell can produce along one ray (a folded cell is entered up to 6 times).
 inline constexpr int kMaxCellIntervals = 6;
 
-/// The lower and higher local node of each hex-edge slot 0..11 (the edges of mesh::kHexEdges).
-inline constexpr std::uint8_t kCellEdgeNodes[12][2] = {{0, 1}, {1, 2}, {2, 3}, {0, 3}, {4, 5}, {5, 6},
-                                                       {6, 7}, {4, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-
-/// The 18 edges of a cell's triangulation: its 12 hex edges (slots 0..11) and one diagonal per
-/// face (slot 12 + face). kCellEdgeSlot[i][j] is the slot of local nodes i, j (either order; both
-/// possible diagonals of a face share its slot, since a cell uses one of them).
+/// The 18 edges of a cell's triangulation: its 12 hex edges (slots 0..11, mesh::kHexEdges, each
+/// run from its lower to its higher node) and one diagonal per face (slot 12 + face).
+/// kCellEdgeSlot[i][j] is the slot of local nodes i, j (either order; both possible diagonals of a
+/// face share its slot, since a cell uses one of them).
 inline constexpr auto kCellEdgeSlot = [] {
   std::array<std::array<std::uint8_t, 8>, 8> slot{};
   for (std::uint8_t e = 0; e < 12; ++e) {
-    slot[kCellEdgeNodes[e][0]][kCellEdgeNodes[e][1]] = e;
-    slot[kCellEdgeNodes[e][1]][kCellEdgeNodes[e][0]] = e;
+    slot[mesh::kHexEdges[e][0]][mesh::kHexEdges[e][1]] = e;
+    slot[mesh::kHexEdges[e][1]][mesh::kHexEdges[e][0]] = e;
   }
   for (std::uint8_t f = 0; f < 6; ++f) {
     const auto& q = kHexFaces[f];
@@ -246,7 +244,7 @@ inline int intersectCell(const CellGeometry& geometry, mesh::CellId cell, const 
   ShearedVertex v[8];
   for (unsigned i = 0; i < 8; ++i) v[i] = shearVertex(ray, geometry.point(nodes[i]));
   double edge[18];
-  for (unsigned e = 0; e < 12; ++e) edge[e] = edgeFunction(v[kCellEdgeNodes[e][0]], v[kCellEdgeNodes[e][1]]);
+  for (unsigned e = 0; e < 12; ++e) edge[e] = edgeFunction(v[mesh::kHexEdges[e][0]], v[mesh::kHexEdges[e][1]]);
   const unsigned diagonals = geometry.diagonalMask(cell);
   for (unsigned face = 0; face < 6; ++face) {
     const auto& q = kHexFaces[face];
@@ -346,8 +344,12 @@ inline int pairCellHits(FaceHit* hits, int count, mesh::CellId cell, double tole
   return intervals;
 }
 
-/// Intersects `ray` with the padded-free bounds [lower, upper] (slab test in double) and clips
-/// [t0, t1] to it; returns false if the clipped range is empty.
+/// Intersects `ray` with the box [lower, upper] (slab test in double, each slab end the correctly
+/// rounded quotient (bound - origin) / direction) and clips [t0, t1] to it; returns false if the
+/// clipped range is empty. An axis the ray runs parallel to clips nothing when the origin lies
+/// within the slab (bounds included) and empties the range otherwise. ray.tMin/tMax are not
+/// used: pass them (or +-infinity) as t0, t1. The one slab test of vrf: the traversals' mesh and
+/// BVH clips and the renderer's per-rank region clip.
 bool clipToBounds(const Ray& ray, const Vec3d& lower, const Vec3d& upper, double& t0, double& t1);
 
 }  // namespace vrf::accel

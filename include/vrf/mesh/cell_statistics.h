@@ -9,12 +9,9 @@
 
 #include "vrf/core/types.h"
 #include "vrf/mesh/hex_mesh.h"
+#include "vrf/mesh/hex_topology.h"  // kHexEdges (the shortest edge of a cell)
 
 namespace vrf::mesh {
-
-/// The 12 edges of a VTK hexahedron as corner pairs.
-inline constexpr int kHexEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
-                                         {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
 
 /// Mean of the 8 corners (summed in double, rounded once): the same bits on every rank.
 Vec3f cellCentroid(const HexMesh& mesh, const Hex& cell);

@@ -13,7 +13,7 @@
 
 #include "vrf/core/types.h"
 
-namespace vrf::render {
+namespace vrf::field {
 
 /// Newton stops when the parametric step is below this (xi is dimensionless, cells are [0,1]^3).
 inline constexpr double kInverseMapTolerance = 1e-10;
@@ -33,6 +33,9 @@ inline constexpr double kInverseMapMargin = 0.25;
 /// The trilinear map of one hex (nodes in VTK_HEXAHEDRON order) in monomial form.
 class TrilinearMap {
  public:
+  /// A map to be assigned before use (the renderer's per-ray cell sampler holds one).
+  TrilinearMap() = default;
+
   explicit TrilinearMap(const std::array<Vec3d, 8>& x)
       : a0_(x[0]),
         a1_(x[1] - x[0]),
@@ -140,4 +143,4 @@ inline int inverseTrilinear(const std::array<Vec3d, 8>& nodes, const Vec3d& p, V
   return TrilinearMap(nodes).solve(p, xi);
 }
 
-}  // namespace vrf::render
+}  // namespace vrf::field

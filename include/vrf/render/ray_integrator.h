@@ -1,0 +1,38 @@
+#pragma once
+/// \file The interval loop of one ray: the traversal's cell intervals, in ray order, become
+/// stretches and lattice samples. Shaped like pbrt-v4's SampleTmaj (media.h): one loop, and
+/// callbacks that return whether to go on; the segment bookkeeping is its own type
+/// (StretchSegments), as VTK's vtkUnstructuredGridVolumeRayIntegrator makes the integration over
+/// a list of segments its own type.
+
+#include <utility>
+
+#include "vrf/accel/cell_traversal.h"
+#include "vrf/accel/ray.h"
+#include "vrf/render/sample_lattice.h"
+
+namespace vrf::render {
+
+/// Walks `ray` through `traversal`: each interval is announced to `segments`
+/// (StretchSegments::enterInterval), then, if the interval holds lattice points, `loadCell(cell)`
+/// is called once and `sample(t)` for each of its lattice points in order; at the end
+/// `segments.finish()`. Intervals starting after `lastUsefulT` stop the walk (nothing is left to
+/// evaluate there), as does any callback returning false. Everything is inlined into the
+/// traversal's one sink call per interval: no call per sample that the compiler cannot see through.
+template <class Segments, class LoadCell, class Sample>
+void integrateRay(const accel::CellTraversal& traversal, const accel::Ray& ray, const SampleLattice& lattice,
+                  double lastUsefulT, Segments& segments, LoadCell&& loadCell, Sample&& sample,
+                  accel::TraversalStats& stats) {
+  auto sink = accel::makeSink([&](const accel::CellInterval& interval) {
+    if (interval.tIn > lastUsefulT) return false;
+    if (!segments.enterInterval(interval.tIn, interval.tOut)) return false;
+    const double first = lattice.firstAtOrAfter(interval.tIn);
+    if (lattice.point(first) >= interval.tOut) return true;  // no sample in this cell
+    loadCell(interval.cell);
+    return lattice.forEach(first, interval.tOut, sample);
+  });
+  traversal.intervals(ray, sink, stats);
+  segments.finish();
+}
+
+}  // namespace vrf::render

@@ -1,0 +1,71 @@
+#include "vrf/render/sample_lattice.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+namespace vrf::render {
+namespace {
+
+// Step 0.25 is exact in binary, so the lattice points t_k = (k + 1/2)/4 are exact too.
+TEST(SampleLattice, FirstPointOnALatticePointIsThatPoint) {
+  const SampleLattice lattice(0.25);
+  EXPECT_EQ(lattice.firstAtOrAfter(0.125), 0.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(0.375), 1.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(100.125), 400.0);
+  EXPECT_EQ(lattice.point(400.0), 100.125);
+}
+
+TEST(SampleLattice, FirstPointFromAHalfPointIsTheNextLatticePoint) {
+  // t = k·Δs lies halfway between t_{k-1} and t_k.
+  const SampleLattice lattice(0.25);
+  EXPECT_EQ(lattice.firstAtOrAfter(0.0), 0.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(0.25), 1.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(0.5), 2.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(std::nextafter(0.375, 1.0)), 2.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(std::nextafter(0.375, 0.0)), 1.0);
+}
+
+TEST(SampleLattice, NegativeParametersIndexBelowZero) {
+  // Lattice points ... -0.375 (k = -2), -0.125 (k = -1), 0.125 (k = 0).
+  const SampleLattice lattice(0.25);
+  EXPECT_EQ(lattice.firstAtOrAfter(-0.3), -1.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(-0.125), -1.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(-0.375), -2.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(-0.376), -2.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(-0.626), -3.0);
+  EXPECT_EQ(lattice.point(-1.0), -0.125);
+}
+
+TEST(SampleLattice, FirstPointIsExactForAnInexactStep) {
+  // Step 0.1 is not a binary fraction: the rounded guess can be off by one, the result must not.
+  const SampleLattice lattice(0.1);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> t(-50.0, 1000.0);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double tIn = t(rng);
+    const double k = lattice.firstAtOrAfter(tIn);
+    ASSERT_GE((k + 0.5) * 0.1, tIn) << tIn;
+    ASSERT_LT((k - 0.5) * 0.1, tIn) << tIn;
+  }
+}
+
+TEST(SampleLattice, ForEachVisitsThePointsOfAHalfOpenRangeInOrderAndStopsOnRequest) {
+  const SampleLattice lattice(0.25);
+  std::vector<double> visited;
+  EXPECT_TRUE(lattice.forEach(lattice.firstAtOrAfter(0.2), 1.125, [&](double t) {
+    visited.push_back(t);
+    return true;
+  }));
+  EXPECT_EQ(visited, (std::vector<double>{0.375, 0.625, 0.875}));  // 1.125 itself is outside
+  visited.clear();
+  EXPECT_FALSE(lattice.forEach(0.0, 10.0, [&](double t) {
+    visited.push_back(t);
+    return visited.size() < 2;
+  }));
+  EXPECT_EQ(visited, (std::vector<double>{0.125, 0.375}));
+}
+
+}  // namespace
+}  // namespace vrf::render
