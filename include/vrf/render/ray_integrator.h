@@ -17,8 +17,9 @@ namespace vrf::render {
 /// (StretchSegments::enterInterval), then, if the interval holds lattice points, `loadCell(cell)`
 /// is called once and `sample(t)` for each of its lattice points in order; at the end
 /// `segments.finish()`. Intervals starting after `lastUsefulT` stop the walk (nothing is left to
-/// evaluate there), as does any callback returning false. Everything is inlined into the
-/// traversal's one sink call per interval: no call per sample that the compiler cannot see through.
+/// evaluate there), as does any callback returning false. The callbacks are template parameters,
+/// so the traversal makes one (virtual) sink call per interval and nothing per sample is virtual
+/// or type-erased: the compiler sees every call and inlines what pays.
 template <class Segments, class LoadCell, class Sample>
 void integrateRay(const accel::CellTraversal& traversal, const accel::Ray& ray, const SampleLattice& lattice,
                   double lastUsefulT, Segments& segments, LoadCell&& loadCell, Sample&& sample,
