@@ -9,9 +9,9 @@ namespace vrf::render {
 /// guarantees that the intervals cover the mesh with no gap and no overlap (accel/cell_traversal.h,
 /// "Guarantees of every implementation"); its test (tests/accel/cell_traversal_test.cpp,
 /// checkIntervals) holds every implementation to gaps and overlaps below 1e-9 on a unit-sized
-/// mesh. 1e-7 leaves two orders of magnitude over that, and stays far below any real gap between
-/// mesh parts that a ray should see as empty space (a hole narrower than 1e-7 of the ray's
-/// distance from the eye is not resolved by a float mesh anyway).
+/// mesh. 1e-7 leaves two orders of magnitude over that, and is still below what a real gap
+/// between mesh parts can be: float node coordinates resolve only 6e-8 of their magnitude, so a
+/// narrower gap is not defined by the mesh at all.
 inline constexpr double kContiguityTolerance = 1e-7;
 
 /// A rank's block box is grown by this fraction of the largest extent of the whole mesh before
