@@ -1,0 +1,175 @@
+// Whole images checked against closed-form Beer–Lambert colours, not against anything vrf wrote.
+//
+// A constant transfer function (one colour c, one opacity a per unit distance u) gives every
+// sample the same extinction sigma = -ln(1 - a)/u and colour c, whatever the field, so the
+// emission–absorption integral along a ray is exact: premultiplied colour c·(1 - exp(-sigma·L)),
+// alpha 1 - exp(-sigma·L), with L the ray's chord through the mesh. For a box the chord comes from
+// a slab test written here; the camera rays from the ParaView camera convention written out here
+// too (pixel centres, y down, vertical view angle, parallel scale = half the view height), so
+// neither the camera nor the traversal under test supplies its own expectation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "vrf/accel/cell_traversal.h"
+#include "vrf/gen/generator.h"
+#include "vrf/render/volume_renderer.h"
+
+namespace vrf::render {
+namespace {
+
+constexpr double kOpacity = 0.5, kUnitDistance = 1.0;  // sigma = ln 2 per unit length
+const Vec3d kColour(0.9, 0.5, 0.2);
+/// The image stores float: rounding a value in [0, 1) to float errs by at most 2^-25 (half an ulp
+/// below 1), and that is what is measured (2.97e-8 orthographic, 2.98e-8 perspective, both
+/// channels). The double-precision integration itself adds less than 1e-10 (the segments
+/// partition the chord, so their optical depths sum to sigma·L up to double round-off).
+constexpr double kBeerLambertImageBound = 0x1p-25 + 1e-10;
+
+/// The box [-1, 1]^3 as an 8 x 6 x 5 mesh, interior nodes jittered (the boundary stays flat),
+/// so rays cross many cells of different shapes and the chord is the box's.
+mesh::HexMesh jitteredBox() {
+  gen::GenerateOptions g;
+  g.flow = "linear";
+  g.parameters["J0"] = "0,1,0,0,0,0,0,0,0";
+  g.resolution = std::array<int, 3>{8, 6, 5};
+  g.jitter = 0.12;
+  g.seed = 11;
+  return gen::generateMesh(g);
+}
+
+SceneDesc uniformScene() {
+  SceneDesc s = parseScene(R"({"input": "unused.vtu", "model": "scalar"})", "test");
+  s.transferFunction.colors = {{-1e9, kColour.x(), kColour.y(), kColour.z()},
+                               {1e9, kColour.x(), kColour.y(), kColour.z()}};
+  s.transferFunction.opacities = {{-1e9, kOpacity}, {1e9, kOpacity}};
+  s.transferFunction.unitDistance = kUnitDistance;
+  s.optics.background = {0.0, 0.0, 0.0};
+  return s;
+}
+
+struct Ray {
+  Vec3d origin, direction;
+};
+
+/// The ray through the centre of pixel (x, y) by the ParaView convention, derived here.
+Ray pixelRay(const CameraDesc& d, int width, int height, int x, int y) {
+  const Vec3d forward = (d.focalPoint - d.position).normalized();
+  const Vec3d right = forward.cross(d.viewUp).normalized();
+  const Vec3d up = right.cross(forward);
+  const double sx = (2.0 * (x + 0.5) / width - 1.0) * double(width) / double(height);
+  const double sy = 1.0 - 2.0 * (y + 0.5) / height;
+  if (d.projection == Projection::Orthographic)
+    return {d.position + d.parallelScale * (sx * right + sy * up), forward};
+  const double h = std::tan(d.viewAngle * std::numbers::pi / 360.0);
+  return {d.position, (forward + h * (sx * right + sy * up)).normalized()};
+}
+
+struct Chord {
+  double enter = 0.0, exit = 0.0;  ///< Ray parameters; exit <= enter when the ray misses.
+};
+
+/// The part of the ray (t >= 0) inside [-1, 1]^3: the slab test.
+Chord chordThroughBox(const Ray& ray) {
+  double t0 = 0.0, t1 = 1e300;
+  for (int a = 0; a < 3; ++a) {
+    if (ray.direction[a] == 0.0) {
+      if (std::abs(ray.origin[a]) > 1.0) return {};
+      continue;
+    }
+    const double ta = (-1.0 - ray.origin[a]) / ray.direction[a], tb = (1.0 - ray.origin[a]) / ray.direction[a];
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+  }
+  return {t0, t1};
+}
+
+/// Whether [enter, exit] holds a point of the sample lattice t_k = (k + 1/2)·step (camera.h):
+/// the renderer documents that a stretch shorter than the step without one contributes nothing
+/// (stretch_segments.h, the grazing-ray limitation), so such a pixel is expected empty.
+/// `ambiguous` is set when a lattice point lies within round-off of an end.
+bool holdsLatticePoint(const Chord& chord, double step, bool& ambiguous) {
+  const double k = std::ceil(chord.enter / step - 0.5);  // first lattice index at or after enter
+  const double first = (k + 0.5) * step;
+  const double slack = 1e-9 * std::max(1.0, chord.exit);
+  ambiguous = std::abs(first - chord.exit) <= slack || std::abs(first - chord.enter) <= slack ||
+              std::abs(first - step - chord.enter) <= slack;
+  return first <= chord.exit;
+}
+
+struct ImageError {
+  double colour = 0.0, alpha = 0.0;  ///< Max |rendered - closed form| over the pixels.
+  int covered = 0, empty = 0;        ///< Pixels with a chord, and without.
+  int grazing = 0;    ///< Pixels with a chord that holds no lattice point (expected empty).
+  int ambiguous = 0;  ///< Pixels with a lattice point within round-off of the chord's end (skipped).
+};
+
+ImageError compareWithBeerLambert(const CameraDesc& desc, int width, int height) {
+  const mesh::HexMesh m = jitteredBox();
+  const auto traversal = accel::makeCellTraversal(m);
+  const SceneDesc scene = uniformScene();
+  const PreparedField field = prepareField(m, scene, "test");
+  RenderParameters p = resolveParameters(scene, field);  // the mesh's default step
+  p.earlyTermination = 1.0;  // integrate every ray to the end
+  const VolumeRenderer renderer(field, *traversal, p);
+  FrameStats stats;
+  const image::Image img = renderer.render(Camera(desc, width, height), stats);
+  const double sigma = -std::log(1.0 - kOpacity) / kUnitDistance;
+  ImageError e;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const Chord chord = chordThroughBox(pixelRay(desc, width, height, x, y));
+      const double length = std::max(0.0, chord.exit - chord.enter);
+      bool ambiguous = false;
+      const bool sampled = length > 0.0 && holdsLatticePoint(chord, p.step, ambiguous);
+      if (ambiguous) {
+        ++e.ambiguous;
+        continue;
+      }
+      (length > 0.0 ? e.covered : e.empty) += 1;
+      e.grazing += length > 0.0 && !sampled;
+      const double alpha = sampled ? 1.0 - std::exp(-sigma * length) : 0.0;
+      e.alpha = std::max(e.alpha, std::abs(double(img.at(x, y, 3)) - alpha));
+      for (int c = 0; c < 3; ++c)
+        e.colour = std::max(e.colour, std::abs(double(img.at(x, y, c)) - kColour[c] * alpha));
+    }
+  return e;
+}
+
+TEST(AnalyticImage, OrthographicBoxIsBeerLambertAtEveryPixel) {
+  CameraDesc d;
+  d.position = {2.2, -4.0, 1.5};
+  d.focalPoint = {0.05, 0.0, -0.1};
+  d.viewUp = {0.1, 0.0, 1.0};
+  d.projection = Projection::Orthographic;
+  d.parallelScale = 1.9;
+  const ImageError e = compareWithBeerLambert(d, 72, 56);
+  EXPECT_GT(e.covered, 72 * 56 / 3);  // the box fills much of the view, and the corners are empty
+  EXPECT_GT(e.empty, 0);
+  EXPECT_LT(e.ambiguous, 3);
+  EXPECT_LT(e.grazing, e.covered / 20);  // only silhouette pixels
+  EXPECT_LE(e.alpha, kBeerLambertImageBound) << "colour error " << e.colour << ", " << e.grazing
+                                             << " grazing and " << e.ambiguous << " ambiguous pixels";
+  EXPECT_LE(e.colour, kBeerLambertImageBound);
+}
+
+TEST(AnalyticImage, PerspectiveBoxIsBeerLambertAtEveryPixel) {
+  CameraDesc d;
+  d.position = {-2.6, -3.4, 2.1};
+  d.focalPoint = {0.0, 0.1, 0.0};
+  d.viewUp = {0.0, 0.0, 1.0};
+  d.viewAngle = 48.0;
+  const ImageError e = compareWithBeerLambert(d, 64, 80);
+  EXPECT_GT(e.covered, 64 * 80 / 3);
+  EXPECT_GT(e.empty, 0);
+  EXPECT_LT(e.ambiguous, 3);
+  EXPECT_LT(e.grazing, e.covered / 20);  // only silhouette pixels
+  EXPECT_LE(e.alpha, kBeerLambertImageBound) << "colour error " << e.colour << ", " << e.grazing
+                                             << " grazing and " << e.ambiguous << " ambiguous pixels";
+  EXPECT_LE(e.colour, kBeerLambertImageBound);
+}
+
+}  // namespace
+}  // namespace vrf::render
