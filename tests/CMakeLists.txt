@@ -7,6 +7,7 @@ file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/
 add_library(vrf_test_support STATIC ${support_sources})
 target_include_directories(vrf_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vrf_test_support PUBLIC vrf::app GTest::gtest)
+target_link_libraries(vrf_test_support PRIVATE TBB::tbb)  # support/explicit_arena.cpp only
 target_compile_definitions(vrf_test_support PRIVATE VRF_EXECUTABLE_PATH="$<TARGET_FILE:vrf>")
 
 foreach(source IN LISTS test_sources)
