@@ -179,22 +179,52 @@ TEST(MeshShapes, MaximalJitterKeepsEveryCornerJacobianPositive) {
     }
 }
 
-TEST(MeshShapes, JitterIsDeterministicBoundedAndSparesTheBoundary) {
+TEST(MeshShapes, JitterIsBoundedUniformSeededAndSparesTheBoundary) {
   const auto shape = makeAnnulusShape(0.875, 1.0, 1.0, {4, 32, 8});
-  std::uint64_t moved = 0;
+  constexpr double kFraction = 0.1;
+  std::uint64_t moved = 0, movedByOtherSeed = 0;
+  double sumAbsOffset = 0.0, largestOffset = 0.0;
   for (std::uint64_t id = 0; id < shape->nodeCount(); ++id) {
     const Vec3d base = shape->node(id);
-    const Vec3d a = jitteredNode(*shape, id, 0.1, 7), b = jitteredNode(*shape, id, 0.1, 7);
-    EXPECT_EQ(a, b);
+    const Vec3d a = jitteredNode(*shape, id, kFraction, 7);
     if (shape->onBoundary(id)) {
       EXPECT_EQ(a, base);
+      EXPECT_EQ(jitteredNode(*shape, id, kFraction, 8), base);
       continue;
     }
-    EXPECT_LE((a - base).cwiseAbs().maxCoeff(), 0.1 * shape->localSize(id));
-    EXPECT_NE(a, jitteredNode(*shape, id, 0.1, 8));
+    // Each component moves by fraction·localSize times a number uniform in [-1, 1).
+    const Vec3d unit = (a - base) / (kFraction * shape->localSize(id));
+    EXPECT_LE(unit.cwiseAbs().maxCoeff(), 1.0 + 1e-9);
+    sumAbsOffset += unit.cwiseAbs().sum();
+    largestOffset = std::max(largestOffset, unit.cwiseAbs().maxCoeff());
     moved += a != base;
+    movedByOtherSeed += a != jitteredNode(*shape, id, kFraction, 8);
   }
-  EXPECT_EQ(moved, 3u * 32u * 7u);
+  const std::uint64_t interior = 3u * 32u * 7u;  // nr - 1 radial, all ntheta around, nz - 1 axial
+  EXPECT_EQ(moved, interior);
+  EXPECT_EQ(movedByOtherSeed, interior);  // another seed moves every interior node elsewhere
+  // Uniform on [-1, 1): E|offset| = 1/2 with standard error 0.29/sqrt(3·672) = 0.0065; the
+  // largest of 2016 draws is within 0.01 of 1 unless the generator is badly broken.
+  EXPECT_NEAR(sumAbsOffset / (3.0 * double(interior)), 0.5, 0.03);
+  EXPECT_GT(largestOffset, 0.99);
+}
+
+TEST(Generator, SameSeedGivesTheSameMeshAndAnotherSeedADifferentOne) {
+  GenerateOptions o;
+  o.flow = "abc";
+  o.resolution = std::array<int, 3>{5, 4, 3};
+  o.jitter = 0.1;
+  o.seed = 42;
+  const mesh::HexMesh first = Dataset(o).toMesh(), again = Dataset(o).toMesh();
+  o.seed = 43;
+  const mesh::HexMesh other = Dataset(o).toMesh();
+  ASSERT_EQ(first.nodeCount(), 6u * 5u * 4u);
+  std::uint64_t differing = 0;
+  for (std::size_t n = 0; n < first.nodeCount(); ++n) {
+    EXPECT_EQ(first.points[n], again.points[n]) << "node " << n;
+    differing += first.points[n] != other.points[n];
+  }
+  EXPECT_EQ(differing, 4u * 3u * 2u);  // exactly the interior nodes
 }
 
 TEST(MeshShapes, BadResolutionsAreInputErrors) {
@@ -249,6 +279,13 @@ TEST(Generator, InMemoryMeshCarriesExactFieldsAtStoredNodes) {
   ASSERT_NE(gradient, nullptr);
   EXPECT_EQ(velocity->components, 3);
   EXPECT_EQ(gradient->components, 9);
+  // Not bitwise, and now the cause is known: Dataset::position() rounds the node to float with
+  // x.cast<float>().cast<double>(), but the Release build (GCC 12 -O3, Eigen 3.4) drops the round
+  // trip for the x and y components (objdump of Dataset::position: one cvtsd2ss/cvtss2sd pair, for
+  // z only). The fields are therefore evaluated at the unrounded x, y while the points are stored
+  // rounded: the difference is |J|·(half a float ulp of the position) plus the float rounding of
+  // the value. StoredAbcFieldsMatchTheFormulaWrittenHere bounds exactly that against a formula
+  // written in the test; here the flow under test only checks which array holds what.
   for (std::size_t n = 0; n < m.nodeCount(); n += 7) {
     const Vec3d x = m.points[n].cast<double>();
     const Vec3d u = dataset.flow().velocity(x);
@@ -259,6 +296,37 @@ TEST(Generator, InMemoryMeshCarriesExactFieldsAtStoredNodes) {
   // Height Gamma*d = 1 with default Gamma 8 and d = 0.125.
   EXPECT_NEAR(m.bounds().upper.z(), 1.0f, 1e-6f);
   EXPECT_TRUE(mesh::validateMesh(m).clean());
+}
+
+TEST(Generator, StoredAbcFieldsMatchTheFormulaWrittenHere) {
+  // ABC flow with A = sqrt 3, B = sqrt 2, C = 1 (vrf-model.md 4.8), evaluated here, not by the
+  // flow under test, at the stored float position. Two roundings separate the stored value from
+  // that: the value's own to float (2^-24·|v| <= 2^-24·(A + B + C)), and the node's, since the
+  // field is evaluated at the unrounded node (see InMemoryMeshCarriesExactFieldsAtStoredNodes):
+  // |x - float(x)| <= 2^-24·2π per component, times a derivative of at most A + B + C summed over
+  // the components (the same bound holds for the gradient's derivatives).
+  GenerateOptions o;
+  o.flow = "abc";
+  o.resolution = std::array<int, 3>{6, 5, 4};
+  o.jitter = 0.12;
+  o.gradient = true;
+  const mesh::HexMesh m = Dataset(o).toMesh();
+  const mesh::DataArray* velocity = m.pointData.find(kVelocityArray);
+  const mesh::DataArray* gradient = m.pointData.find(kGradientArray);
+  ASSERT_NE(velocity, nullptr);
+  ASSERT_NE(gradient, nullptr);
+  const double a = std::sqrt(3.0), b = std::sqrt(2.0), c = 1.0;
+  const double bound = 0x1p-24 * (a + b + c) * (1.0 + 2.0 * std::numbers::pi) * 1.01;
+  for (std::size_t n = 0; n < m.nodeCount(); ++n) {
+    const double x = m.points[n].x(), y = m.points[n].y(), z = m.points[n].z();
+    const double u[3] = {a * std::sin(z) + c * std::cos(y), b * std::sin(x) + a * std::cos(z),
+                         c * std::sin(y) + b * std::cos(x)};
+    const double j[9] = {0.0, -c * std::sin(y), a * std::cos(z),  //
+                         b * std::cos(x), 0.0, -a * std::sin(z),  //
+                         -b * std::sin(x), c * std::cos(y), 0.0};
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(velocity->at(n, k), u[k], bound) << "node " << n;
+    for (int k = 0; k < 9; ++k) EXPECT_NEAR(gradient->at(n, k), j[k], bound) << "node " << n;
+  }
 }
 
 /// Calls a producer over [0, tuples) in a few uneven chunks and concatenates the bytes.
