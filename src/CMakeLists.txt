@@ -4,7 +4,8 @@
 #   mesh <- field <- orientation       (GSL lives in orientation only)
 #   mesh <- accel                      (Embree lives here only)
 #   core, image <- parallel             (MPI lives in parallel/mpi_communicator.cpp only)
-#   accel, orientation, field, image, io, parallel <- render <- app
+#   mesh, io, gen, parallel <- distributed   (data-parallel loading; knows nothing of rendering)
+#   accel, orientation, field, image, io, parallel, distributed <- render <- app
 # Each module's sources are every .cpp in src/<module>/.
 function(vrf_add_module name)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
@@ -39,7 +40,9 @@ vrf_add_module(accel DEPS vrf::mesh PRIVATE_DEPS embree)
 # The watertight edge functions rely on exact, uncontracted arithmetic (no FMA contraction).
 target_compile_options(vrf_accel PRIVATE -ffp-contract=off)
 vrf_add_module(parallel DEPS vrf::image vrf::core PRIVATE_DEPS MPI::MPI_CXX)  # only mpi_communicator.cpp includes MPI
+vrf_add_module(distributed DEPS vrf::gen vrf::io vrf::mesh vrf::parallel)
 vrf_add_module(render DEPS vrf::accel vrf::orientation vrf::field vrf::image vrf::io vrf::gen vrf::parallel
+               vrf::distributed
                PRIVATE_DEPS nlohmann_json::nlohmann_json pugixml::pugixml)
 
 # The app module holds the subcommands; the executable is a thin main().

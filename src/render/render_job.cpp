@@ -13,16 +13,12 @@
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
 #include "vrf/core/version_config.h"
-#include "vrf/gen/generator.h"
 #include "vrf/image/exr.h"
 #include "vrf/image/png.h"
-#include "vrf/io/mesh_reader.h"
-#include "vrf/render/scene_input.h"
-#include "vrf/render/domain_partition.h"
-#include "vrf/parallel/binary_swap.h"
 #include "vrf/parallel/compositing.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/process_memory.h"
+#include "frame_source.h"
 
 namespace vrf::render {
 namespace {
@@ -32,30 +28,6 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-mesh::HexMesh loadInput(const SceneDesc& scene, const RenderJobOptions& options, std::string& source) {
-  if (!scene.input.generator.empty()) {
-    const gen::GenerateOptions g = generatorOptions(scene.input);
-    source = "generator " + g.flow;
-    return gen::generateMesh(g);
-  }
-  const fs::path path = resolveInputPath(options.sceneDirectory, scene.input.file);
-  source = path.string();
-  io::LoadedMesh loaded = io::readMesh(path, {options.validation});
-  if (!options.quiet)
-    for (const std::string& w : loaded.warnings) std::fprintf(stderr, "vrf: %s\n", w.c_str());
-  return std::move(loaded.mesh);
-}
-
-/// Replaces the point data of `mesh` by that of timestep file `path`, which must hold the same mesh.
-void loadTimestep(mesh::HexMesh& mesh, const fs::path& path, const RenderJobOptions& options) {
-  io::LoadedMesh next = io::readMesh(path, {options.validation});
-  if (next.mesh.nodeCount() != mesh.nodeCount() || next.mesh.cellCount() != mesh.cellCount() ||
-      next.mesh.cells != mesh.cells || next.mesh.points != mesh.points)
-    throwInputError(path.string(), "mesh", "differs from the first timestep's mesh (a sequence must share one mesh)");
-  mesh.pointData = std::move(next.mesh.pointData);
-  mesh.cellData = std::move(next.mesh.cellData);
 }
 
 /// Progress on stderr: percent, elapsed and ETA, redrawn in place; only on a terminal.
@@ -161,50 +133,6 @@ void checkJob(const SceneDesc& scene, int ranks) {
 
 namespace {
 
-/// The data of the current frame: the whole mesh (one process) or this rank's share.
-struct FrameData {
-  mesh::HexMesh mesh;
-  std::optional<LocalDomain> domain;  ///< Distributed runs: everything but the mesh (moved out).
-  std::string source;
-};
-
-/// Loads the input (or timestep `timestep` >= 0) for a distributed run; the mesh moves to `data`.
-void loadDistributed(const SceneDesc& scene, const RenderJobOptions& options, int timestep, parallel::Communicator& comm,
-                     FrameData& data, bool& geometryChanged) {
-  InputDesc input = scene.input;
-  if (timestep >= 0) {
-    input.generator.clear();
-    input.file = scene.input.timesteps[static_cast<std::size_t>(timestep)];
-  }
-  DomainLoadOptions load;
-  load.sceneDirectory = options.sceneDirectory;
-  load.validation = options.validation;
-  load.step = scene.sampling.step;
-  LocalDomain domain = loadDomain(input, load, comm);
-  if (!options.quiet)
-    for (const std::string& w : domain.warnings) std::fprintf(stderr, "vrf: %s\n", w.c_str());
-  // A timestep with the same geometry keeps the traversal: only the point data changes.
-  geometryChanged = !data.domain || domain.mesh.cells != data.mesh.cells || domain.mesh.points != data.mesh.points;
-  if (geometryChanged) {
-    data.mesh = std::move(domain.mesh);
-  } else {
-    data.mesh.pointData = std::move(domain.mesh.pointData);
-  }
-  domain.mesh = mesh::HexMesh{};
-  data.source = domain.source;
-  data.domain = std::move(domain);
-}
-
-/// The rank image's colour over the background, once, after compositing.
-void applyBackground(image::Image& img, const Vec3d& background) {
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x) {
-      const double transparency = 1.0 - static_cast<double>(img.at(x, y, 3));
-      for (int c = 0; c < 3; ++c)
-        img.at(x, y, c) = static_cast<float>(static_cast<double>(img.at(x, y, c)) + transparency * background[c]);
-    }
-}
-
 /// `count` per second of render time per core (threads x ranks); 0 before anything rendered.
 double perCoreRate(std::uint64_t count, const RenderReport& report) {
   const double coreSeconds = report.times.render * report.threads * report.ranks;
@@ -243,9 +171,11 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   const auto jobStart = Clock::now();
   RenderReport report;
   ThreadLimit limit(scene.threads);
+  // Everything that differs between one process and one rank of many lives behind this.
+  const std::unique_ptr<FrameSource> input = makeFrameSource(scene, options, comm);
   report.threads = activeThreadCount();
-  report.ranks = comm ? comm->size() : 1;
-  const int rank = comm ? comm->rank() : 0;
+  report.ranks = input->ranks();
+  const int rank = input->rank();
   const bool writer = rank == 0;
   checkJob(scene, report.ranks);
 
@@ -253,12 +183,10 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   const int timestepFrames = 1 + static_cast<int>(scene.input.timesteps.size());
   const int frameCount = std::max(orbitFrames, timestepFrames);
 
-  FrameData data;
   std::unique_ptr<accel::CellTraversal> traversal;
   std::optional<PreparedField> field;
   std::optional<VolumeRenderer> renderer;
   std::optional<CameraDesc> baseCamera;
-  std::uint64_t compositeBytes = 0, loadBytes = 0;
 
   for (int frame = 0; frame < frameCount; ++frame) {
     const bool newData = frame == 0 || timestepFrames > 1;
@@ -266,46 +194,28 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
       auto start = Clock::now();
       renderer.reset();
       field.reset();
-      bool geometryChanged = true;
-      if (comm) {
-        loadDistributed(scene, options, frame - 1, *comm, data, geometryChanged);
-        loadBytes += data.domain->bytesSent;
-      } else if (frame == 0) {
-        data.mesh = loadInput(scene, options, data.source);
-        if (data.mesh.cells.empty()) throwInputError(data.source, "cells", "the mesh has no cells to render");
-      } else {
-        const fs::path path = resolveInputPath(options.sceneDirectory, scene.input.timesteps[static_cast<std::size_t>(frame - 1)]);
-        loadTimestep(data.mesh, path, options);
-        data.source = path.string();
-        geometryChanged = false;
-      }
+      const bool geometryChanged = input->load(frame - 1);
+      const mesh::HexMesh& mesh = input->mesh();
       report.times.load += secondsSince(start);
-      report.cells = comm ? static_cast<std::size_t>(data.domain->globalCells) : data.mesh.cellCount();
-      report.nodes = data.mesh.nodeCount();
+      report.cells = input->globalCells();
+      report.nodes = mesh.nodeCount();
 
       if (geometryChanged) {
         start = Clock::now();
         traversal.reset();
-        if (!data.mesh.cells.empty())
-          traversal = accel::makeCellTraversal(data.mesh, scene.sampling.traversal == TraversalKind::AllHits
-                                                              ? accel::TraversalKind::AllHits
-                                                              : accel::TraversalKind::FaceWalk);
+        if (!mesh.cells.empty())
+          traversal = accel::makeCellTraversal(mesh, scene.sampling.traversal == TraversalKind::AllHits
+                                                         ? accel::TraversalKind::AllHits
+                                                         : accel::TraversalKind::FaceWalk);
         report.times.bvh += secondsSince(start);
         report.accelBytes = traversal ? traversal->memoryBytes() : 0;
       }
 
       start = Clock::now();
-      std::optional<DistributedFieldContext> context;
-      if (comm) context = DistributedFieldContext{comm, data.domain->trustedNodes, data.domain->bounds, data.domain->defaultStep};
-      field.emplace(prepareField(data.mesh, scene, data.source, context ? &*context : nullptr));
+      field.emplace(prepareField(mesh, scene, input->source(), input->fieldContext()));
       RenderParameters parameters = resolveParameters(scene, *field);
-      // Ranks composite premultiplied colour; the background goes on once, on rank 0.
-      if (comm) parameters.background = Vec3d::Zero();
-      if (traversal) {
-        std::optional<SampleRegion> region;
-        if (comm) region = SampleRegion{data.domain->decomposition.get(), rank};
-        renderer.emplace(*field, *traversal, parameters, region);
-      }
+      input->adaptParameters(parameters);
+      if (traversal) renderer.emplace(*field, *traversal, parameters, input->sampleRegion());
       report.times.pipeline += secondsSince(start);
       if (!baseCamera) baseCamera = resolveCamera(scene, field->bounds);
     }
@@ -332,21 +242,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
     report.totals.newtonFailures += stats.newtonFailures;
     report.totals.seconds += stats.seconds;
 
-    if (comm) {
-      start = Clock::now();
-      const parallel::KdDecomposition& kd = *data.domain->decomposition;
-      const std::vector<int> order = cameraDesc.projection == Projection::Perspective
-                                         ? kd.visibilityOrder(cameraDesc.position.cast<float>())
-                                         : kd.visibilityOrderOrthographic(camera.forward().cast<float>());
-      const std::uint64_t before = comm->bytesSent();
-      parallel::BinarySwapResult composited = parallel::binarySwap(*comm, parallel::toRgba(img), order);
-      compositeBytes += comm->bytesSent() - before;
-      if (writer) {
-        img = parallel::toImage(composited.image);
-        applyBackground(img, Vec3d(scene.optics.background[0], scene.optics.background[1], scene.optics.background[2]));
-      }
-      report.times.composite += secondsSince(start);
-    }
+    report.times.composite += input->composite(img, cameraDesc, camera);
 
     if (writer) {
       start = Clock::now();
@@ -363,30 +259,16 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   report.loadBytesSent.assign(ranks, 0);
   report.compositeBytesSent.assign(ranks, 0);
   report.peakResidentBytes[static_cast<std::size_t>(rank)] = peakResidentBytes();
-  report.loadBytesSent[static_cast<std::size_t>(rank)] = loadBytes;
-  report.compositeBytesSent[static_cast<std::size_t>(rank)] = compositeBytes;
-  if (comm) {
-    // Global figures: phase times as the slowest rank's, counts and per-rank slots summed.
-    PhaseTimes& t = report.times;
-    std::array<double, 7> times{t.load, t.pipeline, t.bvh, t.render, t.composite, t.write, t.total};
-    comm->allreduce(times, parallel::ReduceOp::Max);
-    t = PhaseTimes{times[0], times[1], times[2], times[3], times[4], times[5], times[6]};
-    std::array<std::uint64_t, 3> counts{report.totals.traversal.intervals, report.totals.samples, report.totals.newtonFailures};
-    comm->allreduce(counts, parallel::ReduceOp::Sum);
-    report.totals.traversal.intervals = counts[0];
-    report.totals.samples = counts[1];
-    report.totals.newtonFailures = counts[2];
-    comm->allreduce(report.peakResidentBytes, parallel::ReduceOp::Sum);
-    comm->allreduce(report.loadBytesSent, parallel::ReduceOp::Sum);
-    comm->allreduce(report.compositeBytesSent, parallel::ReduceOp::Sum);
-  }
+  report.loadBytesSent[static_cast<std::size_t>(rank)] = input->loadBytesSent();
+  report.compositeBytesSent[static_cast<std::size_t>(rank)] = input->compositeBytesSent();
+  input->makeReportGlobal(report);
 
   if (writer && !options.timingsPath.empty()) writeTimings(report, frameCount, options.timingsPath);
   if (writer && !options.quiet) {
     const PhaseTimes& t = report.times;
-    const std::string ranksText = comm ? std::to_string(report.ranks) + " rank(s) x " : "";
+    const std::string ranksText = input->distributed() ? std::to_string(report.ranks) + " rank(s) x " : "";
     char compositeText[64] = "";
-    if (comm) std::snprintf(compositeText, sizeof compositeText, "composite %.3f s, ", t.composite);
+    if (input->distributed()) std::snprintf(compositeText, sizeof compositeText, "composite %.3f s, ", t.composite);
     std::fprintf(stderr,
                  "vrf: %zu cells, %d frame(s), %s%d thread(s): load %.3f s, pipeline %.3f s, BVH %.3f s, render %.3f s, "
                  "%swrite %.3f s; %.3g intervals/s/core, %.3g samples/s/core\n",

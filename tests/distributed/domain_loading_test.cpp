@@ -15,7 +15,8 @@
 #include "vrf/gen/generator.h"
 #include "vrf/mesh/cell_statistics.h"
 #include "vrf/parallel/local_communicator.h"
-#include "vrf/render/domain_partition.h"
+#include "vrf/render/render_margins.h"
+#include "vrf/distributed/domain_loading.h"
 #include "vrf/render/scene.h"
 #include "vrf/render/scene_input.h"
 #include "vrf/render/volume_renderer.h"
@@ -30,6 +31,14 @@ render::SceneDesc jitteredScene(const std::string& model) {
                             "test");
 }
 
+/// The scene input as the distributed load takes it (what the render job passes).
+distributed::ShareSource sourceOf(const render::InputDesc& input) {
+  distributed::ShareSource source;
+  if (!input.generator.empty()) source.generator = render::generatorOptions(input);
+  source.file = input.file;
+  return source;
+}
+
 class DomainPartition : public ::testing::TestWithParam<int> {};
 
 TEST_P(DomainPartition, TrustedNodesCarryTheSerialGradientAndEveryCellHasOneOwner) {
@@ -42,7 +51,7 @@ TEST_P(DomainPartition, TrustedNodesCarryTheSerialGradientAndEveryCellHasOneOwne
   std::mutex mutex;
   double worstGradient = 0.0;
   parallel::LocalGroup::run(ranks, [&](parallel::Communicator& comm) {
-    render::LocalDomain domain = render::loadDomain(scene.input, {}, comm);
+    distributed::LocalDomain domain = distributed::loadDomain(sourceOf(scene.input), render::renderMarginRule(0.0), comm);
     ASSERT_EQ(domain.globalCells, whole.cellCount());
     ASSERT_EQ(domain.mesh.globalNodeIds.size(), domain.mesh.nodeCount());
     EXPECT_EQ(domain.bounds.lower, whole.bounds().lower);
@@ -79,13 +88,13 @@ INSTANTIATE_TEST_SUITE_P(Ranks, DomainPartition, ::testing::Values(1, 2, 3, 5, 8
                          [](const ::testing::TestParamInfo<int>& ranks) { return std::to_string(ranks.param) + "ranks"; });
 
 TEST(DomainPartitionFailure, AMissingFileIsReportedByTheLowestFailingRankOnly) {
-  render::InputDesc input;
+  distributed::ShareSource input;
   input.file = "/nonexistent/mesh.vtu";
   std::atomic<int> reported{0};
   try {
     parallel::LocalGroup::run(3, [&](parallel::Communicator& comm) {
       try {
-        (void)render::loadDomain(input, {}, comm);
+        (void)distributed::loadDomain(input, render::renderMarginRule(0.0), comm);
       } catch (const InputError&) {
         ++reported;
         EXPECT_EQ(comm.rank(), 0);

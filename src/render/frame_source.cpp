@@ -1,0 +1,192 @@
+#include "frame_source.h"
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "vrf/core/error.h"
+#include "vrf/distributed/domain_loading.h"
+#include "vrf/gen/generator.h"
+#include "vrf/io/mesh_reader.h"
+#include "vrf/parallel/binary_swap.h"
+#include "vrf/parallel/compositing.h"
+#include "vrf/render/render_margins.h"
+#include "vrf/render/scene_input.h"
+
+namespace vrf::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+void printWarnings(const std::vector<std::string>& warnings, const RenderJobOptions& options) {
+  if (!options.quiet)
+    for (const std::string& w : warnings) std::fprintf(stderr, "vrf: %s\n", w.c_str());
+}
+
+mesh::HexMesh loadInput(const SceneDesc& scene, const RenderJobOptions& options, std::string& source) {
+  if (!scene.input.generator.empty()) {
+    const gen::GenerateOptions g = generatorOptions(scene.input);
+    source = "generator " + g.flow;
+    return gen::generateMesh(g);
+  }
+  const fs::path path = resolveInputPath(options.sceneDirectory, scene.input.file);
+  source = path.string();
+  io::LoadedMesh loaded = io::readMesh(path, {options.validation});
+  printWarnings(loaded.warnings, options);
+  return std::move(loaded.mesh);
+}
+
+/// Replaces the point data of `mesh` by that of timestep file `path`, which must hold the same mesh.
+void loadTimestep(mesh::HexMesh& mesh, const fs::path& path, const RenderJobOptions& options) {
+  io::LoadedMesh next = io::readMesh(path, {options.validation});
+  if (next.mesh.nodeCount() != mesh.nodeCount() || next.mesh.cellCount() != mesh.cellCount() ||
+      next.mesh.cells != mesh.cells || next.mesh.points != mesh.points)
+    throwInputError(path.string(), "mesh", "differs from the first timestep's mesh (a sequence must share one mesh)");
+  mesh.pointData = std::move(next.mesh.pointData);
+  mesh.cellData = std::move(next.mesh.cellData);
+}
+
+/// One process: the whole mesh, every sample, nothing to composite.
+class SerialFrameSource final : public FrameSource {
+ public:
+  SerialFrameSource(const SceneDesc& scene, const RenderJobOptions& options) : scene_(scene), options_(options) {}
+
+  bool load(int timestep) override {
+    if (timestep < 0) {
+      mesh_ = loadInput(scene_, options_, source_);
+      if (mesh_.cells.empty()) throwInputError(source_, "cells", "the mesh has no cells to render");
+      return true;
+    }
+    const fs::path path =
+        resolveInputPath(options_.sceneDirectory, scene_.input.timesteps[static_cast<std::size_t>(timestep)]);
+    loadTimestep(mesh_, path, options_);
+    source_ = path.string();
+    return false;
+  }
+  std::size_t globalCells() const override { return mesh_.cellCount(); }
+  const DistributedFieldContext* fieldContext() const override { return nullptr; }
+  std::optional<SampleRegion> sampleRegion() const override { return std::nullopt; }
+  void adaptParameters(RenderParameters&) const override {}
+  double composite(image::Image&, const CameraDesc&, const Camera&) override { return 0.0; }
+  int rank() const override { return 0; }
+  int ranks() const override { return 1; }
+  bool distributed() const override { return false; }
+  std::uint64_t loadBytesSent() const override { return 0; }
+  std::uint64_t compositeBytesSent() const override { return 0; }
+  void makeReportGlobal(RenderReport&) override {}
+
+ private:
+  const SceneDesc& scene_;
+  const RenderJobOptions& options_;
+};
+
+/// The rank image's colour over the background, once, after compositing.
+void applyBackground(image::Image& img, const Vec3d& background) {
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const double transparency = 1.0 - static_cast<double>(img.at(x, y, 3));
+      for (int c = 0; c < 3; ++c)
+        img.at(x, y, c) = static_cast<float>(static_cast<double>(img.at(x, y, c)) + transparency * background[c]);
+    }
+}
+
+/// One rank of a distributed job: its share of the mesh (distributed::loadDomain), the samples
+/// of its k-d block, and binary swap of the rank images in the blocks' visibility order.
+class DistributedFrameSource final : public FrameSource {
+ public:
+  DistributedFrameSource(const SceneDesc& scene, const RenderJobOptions& options, parallel::Communicator& comm)
+      : scene_(scene), options_(options), comm_(comm) {}
+
+  bool load(int timestep) override {
+    distributed::ShareSource input;
+    const std::string& file =
+        timestep >= 0 ? scene_.input.timesteps[static_cast<std::size_t>(timestep)] : scene_.input.file;
+    if (timestep < 0 && !scene_.input.generator.empty()) {
+      input.generator = generatorOptions(scene_.input);
+    } else {
+      input.file = resolveInputPath(options_.sceneDirectory, file);
+    }
+    input.validation = options_.validation;
+    distributed::LocalDomain domain =
+        distributed::loadDomain(input, renderMarginRule(scene_.sampling.step), comm_);
+    printWarnings(domain.warnings, options_);
+    // A timestep with the same geometry keeps the traversal: only the point data changes.
+    const bool geometryChanged = !domain_ || domain.mesh.cells != mesh_.cells || domain.mesh.points != mesh_.points;
+    if (geometryChanged) {
+      mesh_ = std::move(domain.mesh);
+    } else {
+      mesh_.pointData = std::move(domain.mesh.pointData);
+    }
+    domain.mesh = mesh::HexMesh{};
+    source_ = domain.source;
+    loadBytes_ += domain.bytesSent;
+    domain_ = std::move(domain);
+    context_ = DistributedFieldContext{&comm_, domain_->trustedNodes, domain_->bounds, domain_->defaultStep};
+    return geometryChanged;
+  }
+  std::size_t globalCells() const override { return static_cast<std::size_t>(domain_->globalCells); }
+  const DistributedFieldContext* fieldContext() const override { return &context_; }
+  std::optional<SampleRegion> sampleRegion() const override {
+    return SampleRegion{domain_->decomposition.get(), comm_.rank()};
+  }
+  // Ranks composite premultiplied colour; the background goes on once, on rank 0.
+  void adaptParameters(RenderParameters& parameters) const override { parameters.background = Vec3d::Zero(); }
+
+  double composite(image::Image& img, const CameraDesc& cameraDesc, const Camera& camera) override {
+    const auto start = std::chrono::steady_clock::now();
+    const parallel::KdDecomposition& kd = *domain_->decomposition;
+    const std::vector<int> order = cameraDesc.projection == Projection::Perspective
+                                       ? kd.visibilityOrder(cameraDesc.position.cast<float>())
+                                       : kd.visibilityOrderOrthographic(camera.forward().cast<float>());
+    const std::uint64_t before = comm_.bytesSent();
+    parallel::BinarySwapResult composited = parallel::binarySwap(comm_, parallel::toRgba(img), order);
+    compositeBytes_ += comm_.bytesSent() - before;
+    if (comm_.rank() == 0) {
+      img = parallel::toImage(composited.image);
+      applyBackground(img, Vec3d(scene_.optics.background[0], scene_.optics.background[1], scene_.optics.background[2]));
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  int rank() const override { return comm_.rank(); }
+  int ranks() const override { return comm_.size(); }
+  bool distributed() const override { return true; }
+  std::uint64_t loadBytesSent() const override { return loadBytes_; }
+  std::uint64_t compositeBytesSent() const override { return compositeBytes_; }
+
+  void makeReportGlobal(RenderReport& report) override {
+    PhaseTimes& t = report.times;
+    std::array<double, 7> times{t.load, t.pipeline, t.bvh, t.render, t.composite, t.write, t.total};
+    comm_.allreduce(times, parallel::ReduceOp::Max);
+    t = PhaseTimes{times[0], times[1], times[2], times[3], times[4], times[5], times[6]};
+    std::array<std::uint64_t, 3> counts{report.totals.traversal.intervals, report.totals.samples,
+                                        report.totals.newtonFailures};
+    comm_.allreduce(counts, parallel::ReduceOp::Sum);
+    report.totals.traversal.intervals = counts[0];
+    report.totals.samples = counts[1];
+    report.totals.newtonFailures = counts[2];
+    comm_.allreduce(report.peakResidentBytes, parallel::ReduceOp::Sum);
+    comm_.allreduce(report.loadBytesSent, parallel::ReduceOp::Sum);
+    comm_.allreduce(report.compositeBytesSent, parallel::ReduceOp::Sum);
+  }
+
+ private:
+  const SceneDesc& scene_;
+  const RenderJobOptions& options_;
+  parallel::Communicator& comm_;
+  std::optional<distributed::LocalDomain> domain_;  ///< Everything but the mesh (moved to mesh_).
+  DistributedFieldContext context_;
+  std::uint64_t loadBytes_ = 0, compositeBytes_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> makeFrameSource(const SceneDesc& scene, const RenderJobOptions& options,
+                                             parallel::Communicator* communicator) {
+  if (communicator) return std::make_unique<DistributedFrameSource>(scene, options, *communicator);
+  return std::make_unique<SerialFrameSource>(scene, options);
+}
+
+}  // namespace vrf::render
