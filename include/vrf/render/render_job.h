@@ -50,7 +50,7 @@ CameraDesc resolveCamera(const SceneDesc& scene, const Bounds3f& bounds);
 std::filesystem::path framePath(const std::filesystem::path& output, int index, int count);
 
 /// Runs the job; throws InputError for bad input. With a communicator the job is one rank of a
-/// distributed render (collective): each rank loads its share of the mesh (domain_partition.h),
+/// distributed render (collective): each rank loads its share of the mesh (distributed/domain_loading.h),
 /// renders the samples of its k-d block, the rank images are composited by binary swap in the
 /// blocks' visibility order, and rank 0 writes the frames. The report's totals are then global.
 RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& options = {},
