@@ -172,10 +172,10 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   RenderReport report;
   ThreadLimit limit(scene.threads);
   // Everything that differs between one process and one rank of many lives behind this.
-  const std::unique_ptr<FrameSource> input = makeFrameSource(scene, options, comm);
+  const std::unique_ptr<FrameSource> frameSource = makeFrameSource(scene, options, comm);
   report.threads = activeThreadCount();
-  report.ranks = input->ranks();
-  const int rank = input->rank();
+  report.ranks = frameSource->ranks();
+  const int rank = frameSource->rank();
   const bool writer = rank == 0;
   checkJob(scene, report.ranks);
 
@@ -194,10 +194,10 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
       auto start = Clock::now();
       renderer.reset();
       field.reset();
-      const bool geometryChanged = input->load(frame - 1);
-      const mesh::HexMesh& mesh = input->mesh();
+      const bool geometryChanged = frameSource->load(frame - 1);
+      const mesh::HexMesh& mesh = frameSource->mesh();
       report.times.load += secondsSince(start);
-      report.cells = input->globalCells();
+      report.cells = frameSource->globalCells();
       report.nodes = mesh.nodeCount();
 
       if (geometryChanged) {
@@ -212,10 +212,10 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
       }
 
       start = Clock::now();
-      field.emplace(prepareField(mesh, scene, input->source(), input->fieldContext()));
+      field.emplace(prepareField(mesh, scene, frameSource->source(), frameSource->fieldContext()));
       RenderParameters parameters = resolveParameters(scene, *field);
-      input->adaptParameters(parameters);
-      if (traversal) renderer.emplace(*field, *traversal, parameters, input->sampleRegion());
+      frameSource->adaptParameters(parameters);
+      if (traversal) renderer.emplace(*field, *traversal, parameters, frameSource->sampleRegion());
       report.times.pipeline += secondsSince(start);
       if (!baseCamera) baseCamera = resolveCamera(scene, field->bounds);
     }
@@ -242,7 +242,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
     report.totals.newtonFailures += stats.newtonFailures;
     report.totals.seconds += stats.seconds;
 
-    report.times.composite += input->composite(img, cameraDesc, camera);
+    report.times.composite += frameSource->composite(img, cameraDesc, camera);
 
     if (writer) {
       start = Clock::now();
@@ -259,16 +259,16 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   report.loadBytesSent.assign(ranks, 0);
   report.compositeBytesSent.assign(ranks, 0);
   report.peakResidentBytes[static_cast<std::size_t>(rank)] = peakResidentBytes();
-  report.loadBytesSent[static_cast<std::size_t>(rank)] = input->loadBytesSent();
-  report.compositeBytesSent[static_cast<std::size_t>(rank)] = input->compositeBytesSent();
-  input->makeReportGlobal(report);
+  report.loadBytesSent[static_cast<std::size_t>(rank)] = frameSource->loadBytesSent();
+  report.compositeBytesSent[static_cast<std::size_t>(rank)] = frameSource->compositeBytesSent();
+  frameSource->makeReportGlobal(report);
 
   if (writer && !options.timingsPath.empty()) writeTimings(report, frameCount, options.timingsPath);
   if (writer && !options.quiet) {
     const PhaseTimes& t = report.times;
-    const std::string ranksText = input->distributed() ? std::to_string(report.ranks) + " rank(s) x " : "";
+    const std::string ranksText = frameSource->distributed() ? std::to_string(report.ranks) + " rank(s) x " : "";
     char compositeText[64] = "";
-    if (input->distributed()) std::snprintf(compositeText, sizeof compositeText, "composite %.3f s, ", t.composite);
+    if (frameSource->distributed()) std::snprintf(compositeText, sizeof compositeText, "composite %.3f s, ", t.composite);
     std::fprintf(stderr,
                  "vrf: %zu cells, %d frame(s), %s%d thread(s): load %.3f s, pipeline %.3f s, BVH %.3f s, render %.3f s, "
                  "%swrite %.3f s; %.3g intervals/s/core, %.3g samples/s/core\n",
