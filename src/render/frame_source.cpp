@@ -167,6 +167,9 @@ class DistributedFrameSource final : public FrameSource {
     report.totals.traversal.intervals = counts[0];
     report.totals.samples = counts[1];
     report.totals.newtonFailures = counts[2];
+    // The most builds of any rank: a timestep that moves one rank's nodes rebuilds there only.
+    report.traversalBuilds = static_cast<int>(
+        comm_.allreduce(static_cast<std::uint64_t>(report.traversalBuilds), parallel::ReduceOp::Max));
     comm_.allreduce(report.peakResidentBytes, parallel::ReduceOp::Sum);
     comm_.allreduce(report.loadBytesSent, parallel::ReduceOp::Sum);
     comm_.allreduce(report.compositeBytesSent, parallel::ReduceOp::Sum);

@@ -126,9 +126,9 @@ void checkJob(const SceneDesc& scene, int ranks) {
     throwInputError("scene", "frames.orbit", "an orbit and a timestep sequence cannot be combined");
   if (ranks <= 1) return;
   if (scene.image.depthChannel)
-    throwInputError("scene", "image.depth_channel", "not available with more than one MPI rank (run one rank for depth)");
+    throwInputError("scene", "image.depth", "not available with more than one MPI rank (run one rank for depth)");
   if (scene.image.sampleCountChannel)
-    throwInputError("scene", "image.sample_count_channel", "not available with more than one MPI rank");
+    throwInputError("scene", "image.sample_count", "not available with more than one MPI rank");
 }
 
 namespace {
@@ -148,6 +148,7 @@ void writeTimings(const RenderReport& report, int frames, const fs::path& path) 
       {"threads", report.threads},
       {"cells", report.cells},
       {"frames", frames},
+      {"traversal_builds", report.traversalBuilds},
       {"times",
        {{"load", t.load}, {"pipeline", t.pipeline}, {"bvh", t.bvh}, {"render", t.render}, {"composite", t.composite},
         {"write", t.write}, {"total", t.total}}},
@@ -209,6 +210,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
                                                          : accel::TraversalKind::FaceWalk);
         report.times.bvh += secondsSince(start);
         report.accelBytes = traversal ? traversal->memoryBytes() : 0;
+        ++report.traversalBuilds;
       }
 
       start = Clock::now();

@@ -6,11 +6,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "support/run_command.h"
 #include "vrf/core/atomic_file.h"
@@ -57,6 +62,17 @@ vrf::test::CommandResult runMpi(int ranks, std::vector<std::string> arguments) {
   command.insert(command.end(), arguments.begin(), arguments.end());
   return runCommand(VRF_MPIEXEC, command);
 }
+
+/// The lines of `text` that start with "vrf: error:".
+std::vector<std::string> errorLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.starts_with("vrf: error:")) lines.push_back(line);
+  return lines;
+}
+
+nlohmann::json readJson(const fs::path& file) { return nlohmann::json::parse(vrf::readWholeFile(file)); }
 
 /// One camera/model configuration of the small Taylor-vortex scene.
 struct View {
@@ -109,7 +125,9 @@ TEST_P(DistributedRender, EqualsOneProcessImage) {
     const auto many = runMpi(ranks, sceneArguments(view, distributed));
     ASSERT_EQ(many.exitCode, 0) << many.err << many.out;
     EXPECT_GT(coverage(serial), 0.1);
-    EXPECT_LE(maxAbsDifference(distributed, serial), 1e-5);
+    const double difference = maxAbsDifference(distributed, serial);
+    std::fprintf(stderr, "MEASURE P=%d %s %.3g\n", ranks, view.name.c_str(), difference);
+    EXPECT_LE(difference, 1e-5);
   }
   fs::remove_all(dir);
 }
@@ -159,33 +177,51 @@ TEST_F(PartitionedInput, PiecesRenderLikeTheSingleFileForAnyRankCount) {
       // One process reading the .pvtu merges the pieces: the same mesh as the single file.
       const fs::path serialPieces = dir_ / (model + "_" + input + "_serial.exr");
       ASSERT_EQ(runVrf(renderArguments(dir_ / input, serialPieces, model)).exitCode, 0);
+      std::fprintf(stderr, "MEASURE serialpieces %s %s %.3g\n", model.c_str(), input.c_str(), maxAbsDifference(serialPieces, reference));
       EXPECT_LE(maxAbsDifference(serialPieces, reference), 1e-5) << input;
       for (const int ranks : {2, 4}) {
         SCOPED_TRACE(model + " " + input + " P = " + std::to_string(ranks));
         const fs::path out = dir_ / (model + "_" + input + "_" + std::to_string(ranks) + ".exr");
         const auto many = runMpi(ranks, renderArguments(dir_ / input, out, model));
         ASSERT_EQ(many.exitCode, 0) << many.err;
-        EXPECT_LE(maxAbsDifference(out, reference), 1e-5);
+        const double difference = maxAbsDifference(out, reference);
+        std::fprintf(stderr, "MEASURE pieces %s\n", (model + " " + input + " P=" + std::to_string(ranks) + " " + std::to_string(difference)).c_str());
+        EXPECT_LE(difference, 1e-5);
       }
     }
   }
 }
 
-TEST_F(PartitionedInput, CorruptPieceEndsEveryRankWithOneMessage) {
+TEST_F(PartitionedInput, CorruptPieceOnOneRankEndsEveryRankQuicklyWithOneMessage) {
   ASSERT_EQ(runVrf({"partition", (dir_ / "tv.vtu").string(), "-o", (dir_ / "bad.pvtu").string(), "--pieces", "4"}).exitCode, 0);
   {
-    // Truncate piece 2 inside its appended data.
-    const fs::path piece = dir_ / "bad_2.vtu";
+    // Truncate piece 3 inside its appended data: with 4 ranks only rank 3 reads it.
+    const fs::path piece = dir_ / "bad_3.vtu";
     const std::string bytes = vrf::readWholeFile(piece);
     fs::resize_file(piece, bytes.size() / 2);
   }
+  const auto start = std::chrono::steady_clock::now();
   const auto result = runMpi(4, renderArguments(dir_ / "bad.pvtu", dir_ / "bad.exr", "tensor"));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fprintf(stderr, "MEASURE abort %.3f s\n", seconds);
   EXPECT_NE(result.exitCode, 0);
   const std::string all = result.err + result.out;
+  // The failing rank's message, once (runWithMpi's "vrf: rank R: " form), before MPI_Abort
+  // ends the others; no other rank adds one.
   std::size_t mentions = 0;
-  for (std::size_t at = all.find("bad_2.vtu"); at != std::string::npos; at = all.find("bad_2.vtu", at + 1)) ++mentions;
+  for (std::size_t at = all.find("bad_3.vtu"); at != std::string::npos; at = all.find("bad_3.vtu", at + 1)) ++mentions;
   EXPECT_EQ(mentions, 1u) << all;
+  std::size_t vrfLines = 0;
+  std::istringstream lines(all);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.starts_with("vrf: ")) continue;
+    ++vrfLines;
+    EXPECT_TRUE(line.starts_with("vrf: rank 3: ")) << line;
+    EXPECT_NE(line.find("bad_3.vtu"), std::string::npos) << line;
+  }
+  EXPECT_EQ(vrfLines, 1u) << all;
   EXPECT_FALSE(fs::exists(dir_ / "bad.exr"));
+  EXPECT_LT(seconds, 15.0);
 }
 
 TEST_F(PartitionedInput, EarlyTerminationDiffersByAtMostTheResidualOpacity) {
@@ -194,6 +230,100 @@ TEST_F(PartitionedInput, EarlyTerminationDiffersByAtMostTheResidualOpacity) {
   ASSERT_EQ(runVrf(renderArguments(dir_ / "tv.vtu", dir_ / "et_serial.exr", "tensor", true)).exitCode, 0);
   ASSERT_EQ(runMpi(4, renderArguments(dir_ / "tv.vtu", dir_ / "et_mpi.exr", "tensor", true)).exitCode, 0);
   EXPECT_LE(maxAbsDifference(dir_ / "et_mpi.exr", dir_ / "et_serial.exr"), 0.005 + 1e-5);
+}
+
+TEST(DistributedRenderChecks, DepthAndSampleCountChannelsAreRefusedForSeveralRanks) {
+  const fs::path dir = vrf::test::makeTempDirectory("distributed_channels");
+  for (const std::string key : {"image.depth", "image.sample_count"}) {
+    SCOPED_TRACE(key);
+    std::vector<std::string> args = sceneArguments(views().front(), dir / "out.exr");
+    args.insert(args.end() - 2, {"--set", key + "=true"});
+    const auto many = runMpi(2, args);
+    EXPECT_EQ(many.exitCode, 1) << many.err;
+    const std::vector<std::string> errors = errorLines(many.err + many.out);
+    ASSERT_EQ(errors.size(), 1u) << many.err << many.out;
+    EXPECT_NE(errors[0].find(": " + key + ": "), std::string::npos) << errors[0];
+    EXPECT_NE(errors[0].find("more than one MPI rank"), std::string::npos) << errors[0];
+    EXPECT_FALSE(fs::exists(dir / "out.exr"));
+    // One rank may: the channel is the one process's.
+    const auto one = runMpi(1, args);
+    EXPECT_EQ(one.exitCode, 0) << one.err;
+    EXPECT_TRUE(fs::exists(dir / "out.exr"));
+    fs::remove(dir / "out.exr");
+  }
+  fs::remove_all(dir);
+}
+
+TEST_F(PartitionedInput, TimestepSequenceEqualsOneProcessPerFrameAndBuildsTheTraversalOnce) {
+  // Three timesteps on one jittered mesh (same resolution, jitter and seed): the vortices'
+  // amplitude changes the velocity only (scaling the speed alone would not change the image).
+  std::vector<std::string> steps;
+  for (const std::string eps : {"0.3", "0.02"}) {
+    const fs::path step = dir_ / ("tv_eps" + eps + ".vtu");
+    ASSERT_EQ(runVrf({"generate", "taylor-vortex", "--resolution", "6,40,10", "--jitter", "0.1", "--param",
+                      "eps=" + eps, "-o", step.string()})
+                  .exitCode,
+              0);
+    steps.push_back(nlohmann::json(step.string()).dump());  // a JSON string, quoted
+  }
+  const auto sequenceArguments = [&](const fs::path& output, const fs::path& timings) {
+    std::vector<std::string> args = renderArguments(dir_ / "tv.vtu", output, "tensor");
+    args.insert(args.end(), {"--set", "input.timesteps=[" + steps[0] + "," + steps[1] + "]", "--timings",
+                             timings.string()});
+    return args;
+  };
+  const auto one = runVrf(sequenceArguments(dir_ / "seq_serial.exr", dir_ / "seq_serial.json"));
+  ASSERT_EQ(one.exitCode, 0) << one.err;
+  const auto many = runMpi(2, sequenceArguments(dir_ / "seq_mpi.exr", dir_ / "seq_mpi.json"));
+  ASSERT_EQ(many.exitCode, 0) << many.err;
+  for (int frame = 0; frame < 3; ++frame) {
+    SCOPED_TRACE("frame " + std::to_string(frame));
+    const std::string suffix = "_000" + std::to_string(frame) + ".exr";
+    const fs::path serial = dir_ / ("seq_serial" + suffix), distributed = dir_ / ("seq_mpi" + suffix);
+    EXPECT_GT(coverage(serial), 0.1);
+    const double difference = maxAbsDifference(distributed, serial);
+    std::fprintf(stderr, "MEASURE timestep frame %d %.3g\n", frame, difference);
+    EXPECT_LE(difference, 1e-5);
+    // The frames differ from each other: the sequence really changed the field.
+    if (frame > 0) {
+      EXPECT_GT(maxAbsDifference(serial, dir_ / "seq_serial_0000.exr"), 1e-3);
+    }
+  }
+  const nlohmann::json timings = readJson(dir_ / "seq_mpi.json");
+  EXPECT_EQ(timings["ranks"], 2);
+  EXPECT_EQ(timings["frames"], 3);
+  EXPECT_EQ(timings["traversal_builds"], 1);
+  EXPECT_EQ(readJson(dir_ / "seq_serial.json")["traversal_builds"], 1);
+}
+
+TEST(DistributedRenderMemory, PerRankPeakShrinksWithTheRankCount) {
+  const fs::path dir = vrf::test::makeTempDirectory("distributed_memory");
+  // The peak of a rank above that of the same job on a tiny mesh (libraries, MPI, thread pool).
+  const auto peaks = [&](const std::string& resolution, int ranks) {
+    const std::string tag = resolution + "_" + std::to_string(ranks);
+    const fs::path mesh = dir / ("m" + resolution + ".vtu"), pieces = dir / ("m" + resolution + ".pvtu");
+    if (!fs::exists(pieces)) {
+      EXPECT_EQ(runVrf({"generate", "taylor-vortex", "--resolution", resolution, "-o", mesh.string()}).exitCode, 0);
+      EXPECT_EQ(runVrf({"partition", mesh.string(), "-o", pieces.string(), "--pieces", "8"}).exitCode, 0);
+    }
+    const fs::path timings = dir / (tag + ".json");
+    const auto result = runMpi(ranks, {"render", "--input", pieces.string(), "--quiet", "--threads", "1", "--set",
+                                       "image.width=8", "--set", "image.height=8", "-o", (dir / (tag + ".exr")).string(),
+                                       "--timings", timings.string()});
+    EXPECT_EQ(result.exitCode, 0) << result.err;
+    return readJson(timings)["peak_rss_bytes"].get<std::vector<double>>();
+  };
+  const std::vector<double> idle1 = peaks("4,20,6", 1), idle4 = peaks("4,20,6", 4);
+  const std::vector<double> big1 = peaks("20,200,50", 1), big4 = peaks("20,200,50", 4);
+  ASSERT_EQ(big4.size(), 4u);
+  const double one = big1[0] - idle1[0];
+  const double worst4 = *std::max_element(big4.begin(), big4.end()) - *std::max_element(idle4.begin(), idle4.end());
+  std::fprintf(stderr, "MEASURE memory idle1 %.1f MB idle4 %.1f MB big1 %.1f MB big4max %.1f MB ratio %.3f\n",
+               idle1[0] / 1e6, *std::max_element(idle4.begin(), idle4.end()) / 1e6, big1[0] / 1e6,
+               *std::max_element(big4.begin(), big4.end()) / 1e6, worst4 / one);
+  EXPECT_GT(one, 30e6);  // the mesh, not the libraries, dominates the one-rank peak
+  EXPECT_LT(worst4, 0.6 * one);
+  fs::remove_all(dir);
 }
 
 }  // namespace

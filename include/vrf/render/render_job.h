@@ -36,6 +36,7 @@ struct RenderReport {
   FrameStats totals;          ///< Summed over frames.
   std::size_t cells = 0, nodes = 0;
   std::size_t accelBytes = 0;  ///< Bytes of the traversal structures (this rank).
+  int traversalBuilds = 0;     ///< Times the traversal was built: once unless a timestep's geometry changed.
   int threads = 1;             ///< Threads per rank.
   int ranks = 1;
   std::vector<std::uint64_t> peakResidentBytes;  ///< Per rank.
