@@ -3,8 +3,9 @@
 #   core <- image                      (OpenEXR, libpng, libtiff live here only)
 #   mesh <- field <- orientation       (GSL lives in orientation only)
 #   mesh <- accel                      (Embree lives here only)
+#   core <- json                       (the strict JSON reader over nlohmann::json)
 #   core, image <- parallel             (MPI lives in parallel/mpi_communicator.cpp only)
-#   accel, orientation, field, image, io, parallel <- render <- app
+#   accel, orientation, field, image, io, parallel, json <- render <- interchange <- app
 # Each module's sources are every .cpp in src/<module>/.
 function(vrf_add_module name)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
@@ -39,11 +40,14 @@ vrf_add_module(accel DEPS vrf::mesh PRIVATE_DEPS embree)
 # The watertight edge functions rely on exact, uncontracted arithmetic (no FMA contraction).
 target_compile_options(vrf_accel PRIVATE -ffp-contract=off)
 vrf_add_module(parallel DEPS vrf::image vrf::core PRIVATE_DEPS MPI::MPI_CXX)  # only mpi_communicator.cpp includes MPI
+vrf_add_module(json DEPS vrf::core nlohmann_json::nlohmann_json)
 vrf_add_module(render DEPS vrf::accel vrf::orientation vrf::field vrf::image vrf::io vrf::gen vrf::parallel
-               PRIVATE_DEPS nlohmann_json::nlohmann_json pugixml::pugixml)
+               vrf::json PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# Camera exchange with VisIt and ParaView (JSON, .session and .pvcc files).
+vrf_add_module(interchange DEPS vrf::render vrf::json PRIVATE_DEPS pugixml::pugixml)
 
 # The app module holds the subcommands; the executable is a thin main().
-vrf_add_module(app DEPS vrf::render vrf::gen vrf::io vrf::orientation vrf::field vrf::image
+vrf_add_module(app DEPS vrf::interchange vrf::render vrf::gen vrf::io vrf::orientation vrf::field vrf::image
                CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(vrf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 

@@ -1,7 +1,7 @@
 // `vrf camera convert IN --from visit|paraview|vrf --to visit|paraview|vrf [-o OUT] [--format F]`:
 // converts a camera between VisIt's View3DAttributes (JSON with the Python field names, or a
 // .session XML file), ParaView's camera (pvpython property JSON, or a .pvcc file) and a vrf
-// scene-file "camera" object. The conventions are in vrf/render/camera_exchange.h. The output
+// scene-file "camera" object. The conventions are in vrf/interchange/camera_exchange.h. The output
 // format is --format, else taken from OUT's extension (.py: a VisIt or pvpython script, .pvcc:
 // ParaView camera configuration), else JSON; without -o it goes to stdout.
 #include <CLI/CLI.hpp>
@@ -13,7 +13,7 @@
 #include "commands.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
-#include "vrf/render/camera_exchange.h"
+#include "vrf/interchange/camera_exchange.h"
 
 namespace vrf::app {
 namespace {
@@ -43,14 +43,14 @@ void runConvert(const CameraOptions& o) {
   const std::string format = outputFormat(o);
   const std::string text = readWholeFile(o.input);
   render::CameraDesc desc;
-  render::VisItView3D visitIn;
+  interchange::VisItView3D visitIn;
   if (o.from == "visit") {
-    visitIn = render::parseVisItView(text, o.input);
-    desc = render::toCameraDesc(visitIn, o.input);
+    visitIn = interchange::parseVisItView(text, o.input);
+    desc = interchange::toCameraDesc(visitIn, o.input);
   } else if (o.from == "paraview") {
-    desc = render::toCameraDesc(render::parseParaViewCamera(text, o.input));
+    desc = interchange::toCameraDesc(interchange::parseParaViewCamera(text, o.input), o.input);
   } else {
-    desc = render::parseVrfCamera(text, o.input);
+    desc = interchange::parseVrfCamera(text, o.input);
   }
   try {
     render::Camera check(desc, 1, 1);  // the same checks a render would make
@@ -61,15 +61,15 @@ void runConvert(const CameraOptions& o) {
   std::string out;
   if (o.to == "visit") {
     // VisIt to VisIt keeps the fields vrf has no use for (clip planes, zoom, ...).
-    const render::VisItView3D view = render::toVisItView(desc, o.from == "visit" ? &visitIn : nullptr);
-    out = format == "python" ? render::visItViewPython(view) : render::visItViewJson(view);
+    const interchange::VisItView3D view = interchange::toVisItView(desc, o.from == "visit" ? &visitIn : nullptr);
+    out = format == "python" ? interchange::visItViewPython(view) : interchange::visItViewJson(view);
   } else if (o.to == "paraview") {
-    const render::ParaViewCamera camera = render::toParaViewCamera(desc);
-    out = format == "python" ? render::paraViewCameraPython(camera)
-          : format == "pvcc" ? render::paraViewCameraPvcc(camera)
-                             : render::paraViewCameraJson(camera);
+    const interchange::ParaViewCamera camera = interchange::toParaViewCamera(desc);
+    out = format == "python" ? interchange::paraViewCameraPython(camera)
+          : format == "pvcc" ? interchange::paraViewCameraPvcc(camera)
+                             : interchange::paraViewCameraJson(camera);
   } else {
-    out = render::vrfCameraJson(desc);
+    out = interchange::vrfCameraJson(desc);
   }
   if (o.output.empty()) {
     std::cout << out;

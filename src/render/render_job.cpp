@@ -287,9 +287,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
         start = Clock::now();
         traversal.reset();
         if (!data.mesh.cells.empty())
-          traversal = accel::makeCellTraversal(data.mesh, scene.sampling.traversal == TraversalKind::AllHits
-                                                              ? accel::TraversalKind::AllHits
-                                                              : accel::TraversalKind::FaceWalk);
+          traversal = accel::makeCellTraversal(data.mesh, scene.sampling.traversal);
         report.times.bvh += secondsSince(start);
         report.accelBytes = traversal ? traversal->memoryBytes() : 0;
       }

@@ -1,130 +1,45 @@
 #include "vrf/render/scene.h"
 
-#include <nlohmann/json.hpp>
-#include <set>
+#include <cmath>
+#include <cstdio>
 
 #include "vrf/core/error.h"
+#include "vrf/json/object_reader.h"
+#include "vrf/json/strict_parser.h"
 
 namespace vrf::render {
 namespace {
 
-using Json = nlohmann::json;
+using json::Json;
+using json::ObjectReader;
 
-/// Reads one JSON object, remembering which keys were used so that unknown keys are an error.
-class ObjectReader {
- public:
-  ObjectReader(const Json& object, std::string path, const std::string& source)
-      : object_(object), path_(std::move(path)), source_(source) {
-    if (!object.is_object()) fail(path_.empty() ? "scene" : path_, "must be a JSON object");
-  }
-  ~ObjectReader() = default;
+constexpr const char* kSchemaHint = "(see docs/scene.md for the schema)";
 
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throwInputError(source_, key, what);
-  }
-  std::string keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-
-  const Json* get(const std::string& key) {
-    used_.insert(key);
-    auto it = object_.find(key);
-    return it == object_.end() ? nullptr : &*it;
-  }
-
-  void number(const std::string& key, double& out, double lo = -1e300, double hi = 1e300) {
-    if (const Json* v = get(key)) {
-      if (!v->is_number()) fail(keyPath(key), "must be a number");
-      const double x = v->get<double>();
-      if (!(x >= lo && x <= hi))
-        fail(keyPath(key), "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(x));
-      out = x;
-    }
-  }
-  void integer(const std::string& key, int& out, int lo, int hi) {
-    if (const Json* v = get(key)) {
-      if (!v->is_number_integer()) fail(keyPath(key), "must be an integer");
-      const auto x = v->get<long long>();
-      if (x < lo || x > hi)
-        fail(keyPath(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
-      out = static_cast<int>(x);
-    }
-  }
-  void boolean(const std::string& key, bool& out) {
-    if (const Json* v = get(key)) {
-      if (!v->is_boolean()) fail(keyPath(key), "must be true or false");
-      out = v->get<bool>();
-    }
-  }
-  void string(const std::string& key, std::string& out) {
-    if (const Json* v = get(key)) {
-      if (!v->is_string()) fail(keyPath(key), "must be a string");
-      out = v->get<std::string>();
-    }
-  }
-  template <std::size_t N>
-  bool vector(const std::string& key, std::array<double, N>& out) {
-    const Json* v = get(key);
-    if (!v) return false;
-    if (!v->is_array() || v->size() != N) fail(keyPath(key), "must be an array of " + std::to_string(N) + " numbers");
-    for (std::size_t i = 0; i < N; ++i) {
-      if (!(*v)[i].is_number()) fail(keyPath(key), "must be an array of " + std::to_string(N) + " numbers");
-      out[i] = (*v)[i].get<double>();
-    }
-    return true;
-  }
-  bool vec3(const std::string& key, Vec3d& out) {
-    std::array<double, 3> a{};
-    if (!vector(key, a)) return false;
-    out = Vec3d(a[0], a[1], a[2]);
-    return true;
-  }
-  template <typename Enum>
-  void choice(const std::string& key, Enum& out, std::initializer_list<std::pair<const char*, Enum>> options) {
-    const Json* v = get(key);
-    if (!v) return;
-    std::string allowed;
-    for (const auto& [name, value] : options) {
-      if (v->is_string() && v->get<std::string>() == name) {
-        out = value;
-        return;
-      }
-      allowed += (allowed.empty() ? "" : ", ") + std::string(name);
-    }
-    fail(keyPath(key), "must be one of " + allowed + ", got " + v->dump());
-  }
-  ObjectReader child(const std::string& key) {
-    static const Json kEmpty = Json::object();
-    const Json* v = get(key);
-    return ObjectReader(v ? *v : kEmpty, keyPath(key), source_);
-  }
-  bool has(const std::string& key) const { return object_.contains(key); }
-
-  /// Throws for the first key that no reader asked for.
-  void finish() const {
-    for (const auto& [key, value] : object_.items())
-      if (!used_.count(key)) fail(keyPath(key), "unknown key (see docs/scene.md for the schema)");
-  }
-
- private:
-  static std::string fmt(double x) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", x);
-    return text;
-  }
-  const Json& object_;
-  std::string path_;
-  const std::string& source_;
-  std::set<std::string> used_;
-};
+// The names of each choice, shared by the parser and the documented defaults.
+constexpr std::array<std::pair<const char*, VisualModel>, 3> kModels{
+    {{"tensor", VisualModel::Tensor}, {"eigen", VisualModel::Eigen}, {"scalar", VisualModel::Scalar}}};
+constexpr std::array<std::pair<const char*, orientation::Placement>, 2> kPlacements{
+    {{"sample", orientation::Placement::Sample}, {"node", orientation::Placement::Node}}};
+constexpr std::array<std::pair<const char*, Preset>, 2> kPresets{
+    {{"physical", Preset::Physical}, {"paper2012", Preset::Paper2012}}};
+constexpr std::array<std::pair<const char*, Projection>, 2> kProjections{
+    {{"perspective", Projection::Perspective}, {"orthographic", Projection::Orthographic}}};
+constexpr std::array<std::pair<const char*, accel::TraversalKind>, 2> kTraversals{
+    {{"walk", accel::TraversalKind::FaceWalk}, {"all-hits", accel::TraversalKind::AllHits}}};
+constexpr std::array<std::pair<const char*, LightKind>, 2> kLights{
+    {{"headlight", LightKind::Headlight}, {"directional", LightKind::Directional}}};
+constexpr std::array<std::pair<const char*, EigenDirection>, 2> kEigenDirections{
+    {{"half", EigenDirection::Half}, {"light", EigenDirection::Light}}};
 
 void readInput(ObjectReader& root, InputDesc& input, const std::string& source) {
   const Json* v = root.get("input");
   if (!v) return;
   if (v->is_string()) {
-    input.file = v->get<std::string>();
+    root.filePath("input", input.file);
     return;
   }
-  ObjectReader in(*v, "input", source);
-  in.string("file", input.file);
+  ObjectReader in(*v, "input", source, kSchemaHint);
+  in.filePath("file", input.file);
   in.string("generator", input.generator);
   if (const Json* r = in.get("resolution")) {
     input.resolution.clear();
@@ -148,8 +63,10 @@ void readInput(ObjectReader& root, InputDesc& input, const std::string& source) 
   input.seed = static_cast<std::uint64_t>(seed);
   if (const Json* p = in.get("parameters")) {
     if (!p->is_object()) in.fail("input.parameters", "must be an object of name: value");
-    for (const auto& [key, value] : p->items())
+    for (const auto& [key, value] : p->items()) {
+      if (!value.is_primitive()) in.fail(in.keyPath("parameters") + "." + json::printable(key), "must be a number or a string");
       input.parameters[key] = value.is_string() ? value.get<std::string>() : value.dump();
+    }
   }
   in.string("velocity_array", input.velocityArray);
   in.string("gradient_array", input.gradientArray);
@@ -157,6 +74,9 @@ void readInput(ObjectReader& root, InputDesc& input, const std::string& source) 
     if (!t->is_array()) in.fail("input.timesteps", "must be an array of file names");
     for (const Json& e : *t) {
       if (!e.is_string()) in.fail("input.timesteps", "must be an array of file names");
+      if (e.get_ref<const std::string&>().find('\0') != std::string::npos)
+        in.fail("input.timesteps", "a file name must not contain a NUL character, got \"" +
+                                       json::printable(e.get_ref<const std::string&>()) + "\"");
       input.timesteps.push_back(e.get<std::string>());
     }
   }
@@ -165,9 +85,16 @@ void readInput(ObjectReader& root, InputDesc& input, const std::string& source) 
     in.fail("input", "give exactly one of input.file and input.generator");
 }
 
+void checkPointCount(const Json& points, const ObjectReader& tf, const char* key) {
+  if (points.size() > kMaxTransferFunctionPoints)
+    tf.fail(key, "at most " + std::to_string(kMaxTransferFunctionPoints) + " control points, got " +
+                     std::to_string(points.size()));
+}
+
 std::vector<std::array<double, 4>> readColorPoints(const Json& v, const ObjectReader& tf) {
   std::vector<std::array<double, 4>> points;
   if (!v.is_array()) tf.fail("transfer_function.colors", "must be an array of [value, r, g, b]");
+  checkPointCount(v, tf, "transfer_function.colors");
   for (const Json& e : v) {
     if (!e.is_array() || e.size() != 4) tf.fail("transfer_function.colors", "must be an array of [value, r, g, b]");
     std::array<double, 4> p{};
@@ -185,6 +112,7 @@ std::vector<std::array<double, 2>> readOpacityPoints(const Json& v, const Object
   std::vector<std::array<double, 2>> points;
   const char* what = "must be an array of [value, opacity] with opacity in [0, 1]";
   if (!v.is_array()) tf.fail("transfer_function.opacities", what);
+  checkPointCount(v, tf, "transfer_function.opacities");
   for (const Json& e : v) {
     if (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number())
       tf.fail("transfer_function.opacities", what);
@@ -202,11 +130,14 @@ void applyOverride(Json& root, const std::string& assignment, const std::string&
   if (eq == std::string::npos || eq == 0)
     throwInputError(source, "--set " + assignment, "expected key=value");
   const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
-  Json value = Json::parse(text, nullptr, false);
-  if (value.is_discarded()) value = text;  // bare words are strings: --set model=eigen
+  // Bare words are strings: --set model=eigen. Too deep, duplicate keys and overflow still fail.
+  std::optional<Json> parsed = json::parseStrictIfJson(text, source + ": --set " + key);
+  Json value = parsed ? std::move(*parsed) : Json(text);
   Json* node = &root;
   std::size_t start = 0;
-  while (true) {
+  for (int depth = 1;; ++depth) {
+    if (depth > json::kMaxNestingDepth)
+      throwInputError(source, "--set " + json::printable(key), "more than " + std::to_string(json::kMaxNestingDepth) + " key components");
     const auto dot = key.find('.', start);
     const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (part.empty()) throwInputError(source, "--set " + assignment, "empty key component");
@@ -227,7 +158,130 @@ void applyOverride(Json& root, const std::string& assignment, const std::string&
   }
 }
 
+/// "1e-8", "0.995", "20": the shortest text that reads back as the default.
+std::string numberText(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  std::string s = text;
+  for (const char* padded : {"e-0", "e+0"})
+    if (const auto at = s.find(padded); at != std::string::npos) s.erase(at + 2, 1);
+  if (const auto at = s.find("e+"); at != std::string::npos) s.erase(at + 1, 1);
+  return s;
+}
+template <std::size_t N>
+std::string arrayText(const std::array<double, N>& values) {
+  std::string s = "`[";
+  for (std::size_t i = 0; i < N; ++i) s += (i ? ", " : "") + numberText(values[i]);
+  return s + "]`";
+}
+std::string vec3Text(const Vec3d& v) { return arrayText(std::array<double, 3>{v.x(), v.y(), v.z()}); }
+std::string quoted(const std::string& text) { return "`\"" + text + "\"`"; }
+std::string flag(bool b) { return b ? "true" : "false"; }
+template <typename Enum, std::size_t N>
+std::string nameOf(const std::array<std::pair<const char*, Enum>, N>& names, Enum value) {
+  for (const auto& [name, v] : names)
+    if (v == value) return quoted(name);
+  return "?";
+}
+
+std::vector<SceneKey> makeSceneKeys() {
+  const SceneDesc d;
+  const CameraDesc& c = d.camera.desc;
+  const OpticsSettings& o = d.optics;
+  return {
+      {"input", "— (required)", "a mesh file path (string), or an object:"},
+      {"input.file", "—",
+       "mesh file (`.vtk`, `.vtu`, `.pvtu`); a relative path is relative to the scene file's directory "
+       "(`vrf render SCENE --input FILE` takes FILE relative to the current directory)"},
+      {"input.generator", "—", "built-in analytic dataset instead of a file: a `vrf generate` flow name"},
+      {"input.resolution", "generator default",
+       "integer or `[n1, n2, n3]` cells per axis (annulus: radial, azimuthal, axial)"},
+      {"input.jitter", numberText(d.input.jitter), "random node jitter, fraction of the local cell size, [0, 0.45]"},
+      {"input.seed", std::to_string(d.input.seed), "jitter seed"},
+      {"input.parameters", "`{}`", "flow parameters (numbers or strings), as for `vrf generate --param`"},
+      {"input.velocity_array", quoted(d.input.velocityArray), "point array holding the velocity"},
+      {"input.gradient_array", quoted(d.input.gradientArray),
+       "9-component point array to use as the velocity gradient instead of computing it"},
+      {"input.timesteps", "`[]`", "further files with the same mesh: one frame each, the BVH is built once"},
+      {"model", nameOf(kModels, d.model),
+       "`tensor` (Barth & Burns), `eigen` (Hecht et al.) or `scalar` (volume rendering of a point array)"},
+      {"placement", nameOf(kPlacements, d.placement),
+       "eigen method: `sample` (classify the interpolated gradient at every sample) or `node` (classify at "
+       "nodes, interpolate; the 2012 paper's way)"},
+      {"preset", nameOf(kPresets, d.preset),
+       "`physical` (extinction per unit length from projected flake area) or `paper2012` (opacity = abs(n·v) "
+       "per sample as in Navratil et al. 2012)"},
+      {"camera.position", "auto",
+       "give both `camera.position` and `camera.focal_point` or neither; neither frames the mesh bounds like "
+       "ParaView's reset camera, looking along +y (`vrf info --json` prints the result)"},
+      {"camera.focal_point", "auto", "see `camera.position`"},
+      {"camera.view_up", vec3Text(c.viewUp), ""},
+      {"camera.view_angle", numberText(c.viewAngle), "vertical view angle in degrees (perspective)"},
+      {"camera.parallel_scale", "auto / " + numberText(c.parallelScale),
+       "half the view height in world units (orthographic); auto when the camera is automatic"},
+      {"camera.projection", nameOf(kProjections, c.projection), "or `\"orthographic\"`"},
+      {"image.width", std::to_string(d.image.width), "pixels"},
+      {"image.height", std::to_string(d.image.height), "pixels"},
+      {"image.half", flag(d.image.half), "RGBA as half floats in the EXR"},
+      {"image.depth", flag(d.image.depthChannel),
+       "extra EXR channel `depth`: t of the first sample where the accumulated opacity passes "
+       "`image.depth_threshold`"},
+      {"image.depth_threshold", numberText(d.image.depthThreshold), "accumulated opacity that defines the depth"},
+      {"image.sample_count", flag(d.image.sampleCountChannel), "extra EXR channel `samples`"},
+      {"image.exposure", numberText(d.image.exposure), "PNG preview exposure in stops"},
+      {"image.png", flag(d.image.png), "write a PNG preview next to the EXR"},
+      {"sampling.step", "auto",
+       "sample spacing Δs in world units; auto = half the mean cell edge (`vrf info --json`: `default_step`)"},
+      {"sampling.traversal", nameOf(kTraversals, d.sampling.traversal),
+       "`walk` (face-neighbour walk) or `all-hits` (Embree enumerates every cell)"},
+      {"sampling.early_termination", numberText(d.sampling.earlyTermination), "stop a ray at this accumulated opacity"},
+      {"light.type", nameOf(kLights, d.light.kind), "or `\"directional\"`"},
+      {"light.direction", vec3Text(d.light.direction), "toward the light (directional)"},
+      {"light.intensity", numberText(d.light.intensity), ""},
+      {"optics.sigma0", "auto", "extinction of facing flakes (1/length); auto = 80 / smallest bounds extent"},
+      {"optics.albedo", arrayText(o.albedo), "flake colour"},
+      {"optics.ambient", numberText(o.ambient), "k_a"},
+      {"optics.diffuse", numberText(o.diffuse), "k_d"},
+      {"optics.specular", numberText(o.specular), "k_s"},
+      {"optics.shininess", numberText(o.shininess), "p, the glossy lobe's exponent"},
+      {"optics.background", arrayText(o.background), "applied once after compositing"},
+      {"optics.eigen_direction", nameOf(kEigenDirections, o.eigenDirection),
+       "reference direction d̂ of the eigen-method intensities: `half` or `light`"},
+      {"optics.alignment_shear", "auto", "s0 of the tensor confidence weight; auto = 1e-3 · max abs(n)"},
+      {"optics.epsilon_u", numberText(o.epsilonU), "degeneracy control (vrf-model.md §1.2, §2.6)"},
+      {"optics.epsilon_j", numberText(o.epsilonJ), "degeneracy control (vrf-model.md §1.2, §2.6)"},
+      {"optics.tau", numberText(o.tau), "degeneracy control (vrf-model.md §1.2, §2.6)"},
+      {"transfer_function.array", "speed", "scalar mode: point array (default: velocity magnitude)"},
+      {"transfer_function.component", std::to_string(d.transferFunction.component),
+       "component of a multi-component array; -1 = magnitude"},
+      {"transfer_function.colors", "grey ramp over the range",
+       "`[[value, r, g, b], ...]`, values increasing; at most " + std::to_string(kMaxTransferFunctionPoints) +
+           " points"},
+      {"transfer_function.opacities", "linear ramp 0→1 over the range",
+       "`[[value, opacity], ...]`, values increasing; at most " + std::to_string(kMaxTransferFunctionPoints) +
+           " points"},
+      {"transfer_function.unit_distance", "twice the default step (the mean of each cell's shortest edge)",
+       "ParaView's scalar opacity unit distance"},
+      {"frames.orbit", std::to_string(d.frames.orbitFrames),
+       "render N frames orbiting the focal point about view-up (`out_0000.exr` ...)"},
+      {"frames.orbit_degrees", numberText(d.frames.orbitDegrees), "total orbit angle"},
+      {"output", quoted(d.output), "EXR path; the PNG preview gets the same name with `.png`"},
+      {"threads", std::to_string(d.threads), "TBB threads (0 = all cores); `--threads` overrides"},
+  };
+}
+
 }  // namespace
+
+const std::vector<SceneKey>& sceneKeys() {
+  static const std::vector<SceneKey> keys = makeSceneKeys();
+  return keys;
+}
+
+std::string sceneKeysMarkdown() {
+  std::string table = "| key | default | meaning |\n|---|---|---|\n";
+  for (const SceneKey& k : sceneKeys()) table += "| `" + k.key + "` | " + k.defaultText + " | " + k.meaning + " |\n";
+  return table;
+}
 
 std::string defaultSceneJson() {
   return R"({
@@ -241,23 +295,18 @@ std::string defaultSceneJson() {
 
 SceneDesc parseScene(const std::string& jsonText, const std::string& source,
                      const std::vector<std::string>& overrides) {
-  Json root;
-  try {
-    root = Json::parse(jsonText);
-  } catch (const Json::parse_error& e) {
-    throwInputError(source, "byte " + std::to_string(e.byte), "invalid JSON");
-  }
+  Json root = json::parseStrict(jsonText, source);
   if (!root.is_object()) throwInputError(source, "", "a scene must be a JSON object");
   for (const std::string& o : overrides) applyOverride(root, o, source);
 
   SceneDesc scene;
   scene.sourceText = root.dump();
-  ObjectReader r(root, "", source);
+  ObjectReader r(root, "", source, kSchemaHint);
   readInput(r, scene.input, source);
-  r.choice("model", scene.model, {{"tensor", VisualModel::Tensor}, {"eigen", VisualModel::Eigen}, {"scalar", VisualModel::Scalar}});
-  r.choice("placement", scene.placement, {{"sample", Placement::Sample}, {"node", Placement::Node}});
-  r.choice("preset", scene.preset, {{"physical", Preset::Physical}, {"paper2012", Preset::Paper2012}});
-  r.string("output", scene.output);
+  r.choice("model", scene.model, kModels);
+  r.choice("placement", scene.placement, kPlacements);
+  r.choice("preset", scene.preset, kPresets);
+  r.filePath("output", scene.output);
   r.integer("threads", scene.threads, 0, 4096);
 
   {
@@ -270,8 +319,12 @@ SceneDesc parseScene(const std::string& jsonText, const std::string& source,
     c.vec3("view_up", d.viewUp);
     c.number("view_angle", d.viewAngle, 1e-3, 179.0);
     c.number("parallel_scale", d.parallelScale, 1e-30, 1e30);
-    c.choice("projection", d.projection, {{"perspective", Projection::Perspective}, {"orthographic", Projection::Orthographic}});
+    c.choice("projection", d.projection, kProjections);
     c.finish();
+    // Finite coordinates can still be too far apart for a double: the view direction would
+    // normalise to zero and the camera report a misleading view_up problem.
+    if (pos && !std::isfinite((d.position - d.focalPoint).norm()))
+      c.fail("camera.position", "too far from camera.focal_point: their distance overflows a double");
   }
   {
     ObjectReader i = r.child("image");
@@ -289,13 +342,13 @@ SceneDesc parseScene(const std::string& jsonText, const std::string& source,
   {
     ObjectReader s = r.child("sampling");
     s.number("step", scene.sampling.step, 0.0, 1e30);
-    s.choice("traversal", scene.sampling.traversal, {{"walk", TraversalKind::FaceWalk}, {"all-hits", TraversalKind::AllHits}});
+    s.choice("traversal", scene.sampling.traversal, kTraversals);
     s.number("early_termination", scene.sampling.earlyTermination, 0.0, 1.0);
     s.finish();
   }
   {
     ObjectReader l = r.child("light");
-    l.choice("type", scene.light.kind, {{"headlight", LightKind::Headlight}, {"directional", LightKind::Directional}});
+    l.choice("type", scene.light.kind, kLights);
     if (l.vec3("direction", scene.light.direction) && !(scene.light.direction.norm() > 0.0))
       l.fail("light.direction", "must be a non-zero vector");
     scene.light.direction.normalize();
@@ -306,13 +359,13 @@ SceneDesc parseScene(const std::string& jsonText, const std::string& source,
     ObjectReader o = r.child("optics");
     OpticsSettings& s = scene.optics;
     o.number("sigma0", s.sigma0, 0.0, 1e30);
-    o.vector("albedo", s.albedo);
+    o.numbers("albedo", s.albedo);
     o.number("ambient", s.ambient, 0.0, 1e3);
     o.number("diffuse", s.diffuse, 0.0, 1e3);
     o.number("specular", s.specular, 0.0, 1e3);
     o.number("shininess", s.shininess, 1.0, 1e4);
-    o.vector("background", s.background);
-    o.choice("eigen_direction", s.eigenDirection, {{"half", EigenDirection::Half}, {"light", EigenDirection::Light}});
+    o.numbers("background", s.background);
+    o.choice("eigen_direction", s.eigenDirection, kEigenDirections);
     o.number("alignment_shear", s.alignmentShear, -1.0, 1e30);
     o.number("epsilon_u", s.epsilonU, 0.0, 1.0);
     o.number("epsilon_j", s.epsilonJ, 0.0, 1.0);

@@ -89,7 +89,7 @@ PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, co
   }
   orientation::OrientationConfig config;
   config.method = scene.model == VisualModel::Eigen ? orientation::Method::Eigen : orientation::Method::Tensor;
-  config.placement = scene.placement == Placement::Node ? orientation::Placement::Node : orientation::Placement::Sample;
+  config.placement = scene.placement;
   config.tensor.epsU = scene.optics.epsilonU;
   config.eigen.epsJ = scene.optics.epsilonJ;
   config.eigen.tau = scene.optics.tau;

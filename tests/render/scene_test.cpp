@@ -20,13 +20,13 @@ TEST(Scene, DefaultsWhenOnlyInputIsGiven) {
   const SceneDesc s = parseScene(R"({"input": "mesh.vtu"})", "s.json");
   EXPECT_EQ(s.input.file, "mesh.vtu");
   EXPECT_EQ(s.model, VisualModel::Tensor);
-  EXPECT_EQ(s.placement, Placement::Sample);
+  EXPECT_EQ(s.placement, orientation::Placement::Sample);
   EXPECT_TRUE(s.camera.automatic);
   EXPECT_EQ(s.image.width, 512);
   EXPECT_DOUBLE_EQ(s.optics.ambient, 0.1);
   EXPECT_DOUBLE_EQ(s.optics.shininess, 20.0);
   EXPECT_EQ(s.light.kind, LightKind::Headlight);
-  EXPECT_EQ(s.sampling.traversal, TraversalKind::FaceWalk);
+  EXPECT_EQ(s.sampling.traversal, accel::TraversalKind::FaceWalk);
 }
 
 TEST(Scene, ReadsEveryDocumentedSection) {
@@ -48,14 +48,14 @@ TEST(Scene, ReadsEveryDocumentedSection) {
   EXPECT_EQ(s.input.resolution, (std::vector<int>{4, 5, 6}));
   EXPECT_EQ(s.input.parameters.at("A"), "1");
   EXPECT_EQ(s.model, VisualModel::Eigen);
-  EXPECT_EQ(s.placement, Placement::Node);
+  EXPECT_EQ(s.placement, orientation::Placement::Node);
   EXPECT_EQ(s.preset, Preset::Paper2012);
   EXPECT_FALSE(s.camera.automatic);
   EXPECT_EQ(s.camera.desc.position, Vec3d(1, 2, 3));
   EXPECT_EQ(s.camera.desc.projection, Projection::Orthographic);
   EXPECT_DOUBLE_EQ(s.camera.desc.viewAngle, 45.0);
   EXPECT_TRUE(s.image.half);
-  EXPECT_EQ(s.sampling.traversal, TraversalKind::AllHits);
+  EXPECT_EQ(s.sampling.traversal, accel::TraversalKind::AllHits);
   EXPECT_EQ(s.light.direction, Vec3d(0, 0, 1));  // normalised
   EXPECT_EQ(s.optics.eigenDirection, EigenDirection::Light);
   ASSERT_EQ(s.transferFunction.opacities.size(), 2u);

@@ -1,22 +1,26 @@
 #pragma once
 /// \file Scene description: everything a render needs, read from a JSON scene file and/or
-/// `--set key=value` overrides. The schema with every default is documented in docs/scene.md;
-/// unknown keys are an error.
+/// `--set key=value` overrides. The defaults are the member initialisers below; sceneKeys() is the
+/// one table of keys with those defaults and their meaning, and docs/scene.md's table is tested
+/// to be exactly sceneKeysMarkdown(). Unknown keys are an error.
 
 #include <array>
+#include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "vrf/accel/cell_traversal.h"
 #include "vrf/gen/flow.h"
+#include "vrf/orientation/orientation_model.h"
 #include "vrf/render/camera.h"
 
 namespace vrf::render {
 
 enum class VisualModel { Tensor, Eigen, Scalar };
-enum class Placement { Sample, Node };
 enum class Preset { Physical, Paper2012 };
-enum class TraversalKind { FaceWalk, AllHits };
 enum class LightKind { Headlight, Directional };
 enum class EigenDirection { Half, Light };
 
@@ -51,7 +55,7 @@ struct ImageSettings {
 
 struct SamplingSettings {
   double step = 0.0;  ///< Δs in world units; 0 = half the mean cell edge.
-  TraversalKind traversal = TraversalKind::FaceWalk;
+  accel::TraversalKind traversal = accel::TraversalKind::FaceWalk;
   double earlyTermination = 0.995;  ///< Stop a ray when accumulated opacity reaches this.
 };
 
@@ -71,6 +75,10 @@ struct OpticsSettings {
   double epsilonU = 1e-8, epsilonJ = 1e-6, tau = 0.05;
 };
 
+/// Most control points a transfer function's colors or opacities may hold (a ramp needs a
+/// handful; this keeps a hostile scene from holding millions).
+inline constexpr std::size_t kMaxTransferFunctionPoints = 4096;
+
 struct TransferFunctionSettings {
   std::string array;  ///< Point array for scalar mode; empty = speed (|velocity|).
   int component = -1; ///< -1 = magnitude for multi-component arrays.
@@ -88,7 +96,7 @@ struct FrameSettings {
 struct SceneDesc {
   InputDesc input;
   VisualModel model = VisualModel::Tensor;
-  Placement placement = Placement::Sample;
+  orientation::Placement placement = orientation::Placement::Sample;
   Preset preset = Preset::Physical;
   CameraSettings camera;
   ImageSettings image;
@@ -107,6 +115,21 @@ struct SceneDesc {
 /// string when it is not valid JSON).
 SceneDesc parseScene(const std::string& jsonText, const std::string& source,
                      const std::vector<std::string>& overrides = {});
+
+/// One documented scene key: its dotted name, its default as docs/scene.md shows it (computed from
+/// a default SceneDesc, so the text cannot drift from the member initialisers) and its meaning.
+struct SceneKey {
+  std::string key;          ///< Dotted path, e.g. "optics.albedo".
+  std::string defaultText;  ///< Markdown, e.g. "`[0.9, 0.92, 0.95]`", "auto", "— (required)".
+  std::string meaning;      ///< Markdown.
+};
+
+/// Every key parseScene reads, in the order docs/scene.md lists them.
+const std::vector<SceneKey>& sceneKeys();
+
+/// The markdown table of sceneKeys() ("| key | default | meaning |" and one row per key), as
+/// docs/scene.md holds it.
+std::string sceneKeysMarkdown();
 
 /// The built-in default scene (wavy vortex flow, tensor method) as JSON text.
 std::string defaultSceneJson();

@@ -1,21 +1,58 @@
-#include "vrf/render/camera_exchange.h"
+#include "vrf/interchange/camera_exchange.h"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <pugixml.hpp>
+#include <variant>
 
 #include "vrf/core/error.h"
+#include "vrf/json/object_reader.h"
+#include "vrf/json/strict_parser.h"
 #include "vrf/render/scene.h"
 
-namespace vrf::render {
+namespace vrf::interchange {
 namespace {
 
-using Json = nlohmann::ordered_json;
+using Json = nlohmann::ordered_json;  // writers keep VisIt's and ParaView's field order
+
+/// One View3DAttributes field: its VisIt name and where it lives in VisItView3D. The one table
+/// every VisIt reader and writer walks.
+using VisItMember = std::variant<Vec3d VisItView3D::*, std::array<double, 2> VisItView3D::*,
+                                 double VisItView3D::*, bool VisItView3D::*>;
+struct VisItField {
+  const char* name;
+  VisItMember member;
+};
+const std::array<VisItField, 17> kVisItFields{{
+    {"viewNormal", &VisItView3D::viewNormal},
+    {"focus", &VisItView3D::focus},
+    {"viewUp", &VisItView3D::viewUp},
+    {"viewAngle", &VisItView3D::viewAngle},
+    {"parallelScale", &VisItView3D::parallelScale},
+    {"nearPlane", &VisItView3D::nearPlane},
+    {"farPlane", &VisItView3D::farPlane},
+    {"imagePan", &VisItView3D::imagePan},
+    {"imageZoom", &VisItView3D::imageZoom},
+    {"perspective", &VisItView3D::perspective},
+    {"eyeAngle", &VisItView3D::eyeAngle},
+    {"centerOfRotationSet", &VisItView3D::centerOfRotationSet},
+    {"centerOfRotation", &VisItView3D::centerOfRotation},
+    {"axis3DScaleFlag", &VisItView3D::axis3DScaleFlag},
+    {"axis3DScales", &VisItView3D::axis3DScales},
+    {"shear", &VisItView3D::shear},
+    {"windowValid", &VisItView3D::windowValid},
+}};
+
+template <class... Visitors>
+struct Overloaded : Visitors... {
+  using Visitors::operator()...;
+};
+template <class... Visitors>
+Overloaded(Visitors...) -> Overloaded<Visitors...>;
 
 double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
@@ -35,73 +72,6 @@ Json jsonVec(const Vec3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 bool startsWithXml(std::string_view text) {
   const auto first = text.find_first_not_of(" \t\r\n");
   return first != std::string_view::npos && text[first] == '<';
-}
-
-/// Reads the keys of one JSON object into typed destinations; unknown keys are an error.
-class JsonFields {
- public:
-  JsonFields(const nlohmann::json& object, std::string_view source) : object_(object), source_(source) {
-    if (!object.is_object()) throwInputError(source_, "", "must be a JSON object");
-  }
-
-  void vec3(const std::string& key, Vec3d& out) {
-    numbers(key, 3, [&](std::size_t i, double v) { out[static_cast<Eigen::Index>(i)] = v; });
-  }
-  void vec2(const std::string& key, std::array<double, 2>& out) {
-    numbers(key, 2, [&](std::size_t i, double v) { out[i] = v; });
-  }
-  void number(const std::string& key, double& out) {
-    if (const nlohmann::json* v = take(key)) {
-      if (!v->is_number()) fail(key, "must be a number");
-      out = v->get<double>();
-      if (!std::isfinite(out)) fail(key, "must be finite");
-    }
-  }
-  /// true / false, or 0 / 1 as VisIt's and ParaView's Python print them.
-  void flag(const std::string& key, bool& out) {
-    if (const nlohmann::json* v = take(key)) {
-      if (v->is_boolean())
-        out = v->get<bool>();
-      else if (v->is_number_integer() && (v->get<long long>() == 0 || v->get<long long>() == 1))
-        out = v->get<long long>() == 1;
-      else
-        fail(key, "must be true, false, 0 or 1");
-    }
-  }
-  void finish() const {
-    for (const auto& [key, value] : object_.items())
-      if (!used_.count(key)) fail(key, "unknown key");
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throwInputError(source_, key, what);
-  }
-  const nlohmann::json* take(const std::string& key) {
-    used_[key] = true;
-    const auto it = object_.find(key);
-    return it == object_.end() ? nullptr : &*it;
-  }
-  void numbers(const std::string& key, std::size_t n, const std::function<void(std::size_t, double)>& set) {
-    const nlohmann::json* v = take(key);
-    if (v == nullptr) return;
-    const std::string what = "must be an array of " + std::to_string(n) + " finite numbers";
-    if (!v->is_array() || v->size() != n) fail(key, what);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!(*v)[i].is_number() || !std::isfinite((*v)[i].get<double>())) fail(key, what);
-      set(i, (*v)[i].get<double>());
-    }
-  }
-
-  const nlohmann::json& object_;
-  std::string source_;
-  std::map<std::string, bool> used_;
-};
-
-nlohmann::json parseJson(std::string_view text, std::string_view source) {
-  nlohmann::json root = nlohmann::json::parse(text, nullptr, false);
-  if (root.is_discarded()) throwInputError(source, "", "not valid JSON or XML");
-  return root;
 }
 
 pugi::xml_document parseXml(std::string_view text, std::string_view source) {
@@ -137,28 +107,24 @@ void checkPositive(double value, std::string_view source, const char* place) {
   if (!(value > 0.0)) throwInputError(source, place, "must be positive, got " + fmt(value));
 }
 
-VisItView3D visItFromJson(const nlohmann::json& root, std::string_view source) {
-  const nlohmann::json& object =
-      root.is_object() && root.contains("View3DAttributes") ? root["View3DAttributes"] : root;
+VisItView3D visItFromJson(const json::Json& root, std::string_view source) {
+  // {"View3DAttributes": {...}} (nothing else beside it) or the fields themselves.
+  const bool wrapped = root.is_object() && root.contains("View3DAttributes");
+  std::optional<json::ObjectReader> outer;
+  const json::Json* object = &root;
+  if (wrapped) {
+    outer.emplace(root, "", source);
+    object = outer->get("View3DAttributes");
+    outer->finish();
+  }
   VisItView3D v;
-  JsonFields f(object, source);
-  f.vec3("viewNormal", v.viewNormal);
-  f.vec3("focus", v.focus);
-  f.vec3("viewUp", v.viewUp);
-  f.number("viewAngle", v.viewAngle);
-  f.number("parallelScale", v.parallelScale);
-  f.number("nearPlane", v.nearPlane);
-  f.number("farPlane", v.farPlane);
-  f.vec2("imagePan", v.imagePan);
-  f.number("imageZoom", v.imageZoom);
-  f.flag("perspective", v.perspective);
-  f.number("eyeAngle", v.eyeAngle);
-  f.flag("centerOfRotationSet", v.centerOfRotationSet);
-  f.vec3("centerOfRotation", v.centerOfRotation);
-  f.flag("axis3DScaleFlag", v.axis3DScaleFlag);
-  f.vec3("axis3DScales", v.axis3DScales);
-  f.vec3("shear", v.shear);
-  f.flag("windowValid", v.windowValid);
+  json::ObjectReader f(*object, wrapped ? "View3DAttributes" : "", source);
+  for (const VisItField& field : kVisItFields)
+    std::visit(Overloaded{[&](Vec3d VisItView3D::*m) { f.vec3(field.name, v.*m); },
+                          [&](std::array<double, 2> VisItView3D::*m) { f.numbers(field.name, v.*m); },
+                          [&](double VisItView3D::*m) { f.number(field.name, v.*m); },
+                          [&](bool VisItView3D::*m) { f.flag(field.name, v.*m); }},
+               field.member);
   f.finish();
   return v;
 }
@@ -183,32 +149,26 @@ VisItView3D visItFromXml(std::string_view text, std::string_view source) {
     }
     set(xmlNumbers(content, n, source, place));
   };
-  const auto vec3 = [](Vec3d& out) { return [&out](const std::vector<double>& x) { out = Vec3d(x[0], x[1], x[2]); }; };
-  const auto scalar = [](double& out) { return [&out](const std::vector<double>& x) { out = x[0]; }; };
-  const auto flag = [](bool& out) { return [&out](const std::vector<double>& x) { out = x[0] != 0.0; }; };
-  field("viewNormal", 3, vec3(v.viewNormal));
-  field("focus", 3, vec3(v.focus));
-  field("viewUp", 3, vec3(v.viewUp));
-  field("viewAngle", 1, scalar(v.viewAngle));
-  field("parallelScale", 1, scalar(v.parallelScale));
-  field("nearPlane", 1, scalar(v.nearPlane));
-  field("farPlane", 1, scalar(v.farPlane));
-  field("imagePan", 2, [&](const std::vector<double>& x) { v.imagePan = {x[0], x[1]}; });
-  field("imageZoom", 1, scalar(v.imageZoom));
-  field("perspective", 1, flag(v.perspective));
-  field("eyeAngle", 1, scalar(v.eyeAngle));
-  field("centerOfRotationSet", 1, flag(v.centerOfRotationSet));
-  field("centerOfRotation", 3, vec3(v.centerOfRotation));
-  field("axis3DScaleFlag", 1, flag(v.axis3DScaleFlag));
-  field("axis3DScales", 3, vec3(v.axis3DScales));
-  field("shear", 3, vec3(v.shear));
-  field("windowValid", 1, flag(v.windowValid));
+  for (const VisItField& f : kVisItFields)
+    std::visit(Overloaded{[&](Vec3d VisItView3D::*m) {
+                            field(f.name, 3, [&](const std::vector<double>& x) { v.*m = Vec3d(x[0], x[1], x[2]); });
+                          },
+                          [&](std::array<double, 2> VisItView3D::*m) {
+                            field(f.name, 2, [&](const std::vector<double>& x) { v.*m = {x[0], x[1]}; });
+                          },
+                          [&](double VisItView3D::*m) {
+                            field(f.name, 1, [&](const std::vector<double>& x) { v.*m = x[0]; });
+                          },
+                          [&](bool VisItView3D::*m) {
+                            field(f.name, 1, [&](const std::vector<double>& x) { v.*m = x[0] != 0.0; });
+                          }},
+               f.member);
   return v;
 }
 
-ParaViewCamera paraViewFromJson(const nlohmann::json& root, std::string_view source) {
+ParaViewCamera paraViewFromJson(const json::Json& root, std::string_view source) {
   ParaViewCamera c;
-  JsonFields f(root, source);
+  json::ObjectReader f(root, "", source);
   f.vec3("CameraPosition", c.position);
   f.vec3("CameraFocalPoint", c.focalPoint);
   f.vec3("CameraViewUp", c.viewUp);
@@ -244,6 +204,10 @@ ParaViewCamera paraViewFromPvcc(std::string_view text, std::string_view source) 
   const auto vec3 = [&](const char* name, Vec3d& out) {
     if (const auto x = property(name, 3); !x.empty()) out = Vec3d(x[0], x[1], x[2]);
   };
+  // ParaView writes every camera property; without these two there is no camera to read.
+  for (const char* required : {"CameraPosition", "CameraFocalPoint"})
+    if (!proxy.find_child_by_attribute("Property", "name", required))
+      throwInputError(source, std::string("Property ") + required, "missing from <PVCameraConfiguration><Proxy>");
   vec3("CameraPosition", c.position);
   vec3("CameraFocalPoint", c.focalPoint);
   vec3("CameraViewUp", c.viewUp);
@@ -253,7 +217,20 @@ ParaViewCamera paraViewFromPvcc(std::string_view text, std::string_view source) 
   return c;
 }
 
+/// A camera distance past the range of a double would normalise the view direction to zero and
+/// surface later as a misleading view-up error.
+void checkDistance(const CameraDesc& desc, std::string_view source, const char* place) {
+  if (!desc.position.allFinite() || !std::isfinite((desc.position - desc.focalPoint).norm()))
+    throwInputError(source, place, "the camera distance overflows a double");
+}
+
 }  // namespace
+
+std::vector<std::string_view> visItViewFieldNames() {
+  std::vector<std::string_view> names;
+  for (const VisItField& f : kVisItFields) names.emplace_back(f.name);
+  return names;
+}
 
 CameraDesc toCameraDesc(const VisItView3D& view, std::string_view source) {
   const double normalLength = view.viewNormal.norm();
@@ -283,6 +260,7 @@ CameraDesc toCameraDesc(const VisItView3D& view, std::string_view source) {
   desc.viewAngle = view.imageZoom == 1.0 ? view.viewAngle : 2.0 * degrees(std::atan(halfTan / view.imageZoom));
   desc.parallelScale = view.parallelScale / view.imageZoom;
   desc.projection = view.perspective ? Projection::Perspective : Projection::Orthographic;
+  checkDistance(desc, source, "parallelScale");
   return desc;
 }
 
@@ -315,7 +293,7 @@ VisItView3D toVisItView(const CameraDesc& desc, const VisItView3D* base) {
   return v;
 }
 
-CameraDesc toCameraDesc(const ParaViewCamera& camera) {
+CameraDesc toCameraDesc(const ParaViewCamera& camera, std::string_view source) {
   CameraDesc desc;
   desc.position = camera.position;
   desc.focalPoint = camera.focalPoint;
@@ -323,6 +301,7 @@ CameraDesc toCameraDesc(const ParaViewCamera& camera) {
   desc.viewAngle = camera.viewAngle;
   desc.parallelScale = camera.parallelScale;
   desc.projection = camera.parallelProjection ? Projection::Orthographic : Projection::Perspective;
+  checkDistance(desc, source, "CameraPosition");
   return desc;
 }
 
@@ -338,58 +317,47 @@ ParaViewCamera toParaViewCamera(const CameraDesc& desc) {
 }
 
 VisItView3D parseVisItView(std::string_view text, std::string_view source) {
-  return startsWithXml(text) ? visItFromXml(text, source) : visItFromJson(parseJson(text, source), source);
+  return startsWithXml(text) ? visItFromXml(text, source) : visItFromJson(json::parseStrict(text, source), source);
 }
 
 std::string visItViewJson(const VisItView3D& v) {
-  Json j;
-  j["viewNormal"] = jsonVec(v.viewNormal);
-  j["focus"] = jsonVec(v.focus);
-  j["viewUp"] = jsonVec(v.viewUp);
-  j["viewAngle"] = v.viewAngle;
-  j["parallelScale"] = v.parallelScale;
-  j["nearPlane"] = v.nearPlane;
-  j["farPlane"] = v.farPlane;
-  j["imagePan"] = Json::array({v.imagePan[0], v.imagePan[1]});
-  j["imageZoom"] = v.imageZoom;
-  j["perspective"] = v.perspective;
-  j["eyeAngle"] = v.eyeAngle;
-  j["centerOfRotationSet"] = v.centerOfRotationSet;
-  j["centerOfRotation"] = jsonVec(v.centerOfRotation);
-  j["axis3DScaleFlag"] = v.axis3DScaleFlag;
-  j["axis3DScales"] = jsonVec(v.axis3DScales);
-  j["shear"] = jsonVec(v.shear);
-  j["windowValid"] = v.windowValid;
+  Json j = Json::object();
+  for (const VisItField& f : kVisItFields)
+    std::visit(Overloaded{[&](Vec3d VisItView3D::*m) { j[f.name] = jsonVec(v.*m); },
+                          [&](std::array<double, 2> VisItView3D::*m) { j[f.name] = Json::array({(v.*m)[0], (v.*m)[1]}); },
+                          [&](double VisItView3D::*m) { j[f.name] = v.*m; },
+                          [&](bool VisItView3D::*m) { j[f.name] = v.*m; }},
+               f.member);
   return j.dump(2) + "\n";
 }
 
 std::string visItViewPython(const VisItView3D& v) {
-  const auto flag = [](bool b) { return b ? "1" : "0"; };
   std::string s = "# VisIt CLI: run with visit -cli -s FILE, or paste into the VisIt command window\n";
   s += "v = View3DAttributes()\n";
-  s += "v.viewNormal = " + fmtVec(v.viewNormal, "(", ")") + "\n";
-  s += "v.focus = " + fmtVec(v.focus, "(", ")") + "\n";
-  s += "v.viewUp = " + fmtVec(v.viewUp, "(", ")") + "\n";
-  s += "v.viewAngle = " + fmt(v.viewAngle) + "\n";
-  s += "v.parallelScale = " + fmt(v.parallelScale) + "\n";
-  s += "v.nearPlane = " + fmt(v.nearPlane) + "\n";
-  s += "v.farPlane = " + fmt(v.farPlane) + "\n";
-  s += "v.imagePan = (" + fmt(v.imagePan[0]) + ", " + fmt(v.imagePan[1]) + ")\n";
-  s += "v.imageZoom = " + fmt(v.imageZoom) + "\n";
-  s += std::string("v.perspective = ") + flag(v.perspective) + "\n";
-  s += "v.eyeAngle = " + fmt(v.eyeAngle) + "\n";
-  s += std::string("v.centerOfRotationSet = ") + flag(v.centerOfRotationSet) + "\n";
-  s += "v.centerOfRotation = " + fmtVec(v.centerOfRotation, "(", ")") + "\n";
-  s += std::string("v.axis3DScaleFlag = ") + flag(v.axis3DScaleFlag) + "\n";
-  s += "v.axis3DScales = " + fmtVec(v.axis3DScales, "(", ")") + "\n";
-  s += "v.shear = " + fmtVec(v.shear, "(", ")") + "\n";
-  s += std::string("v.windowValid = ") + flag(v.windowValid) + "\n";
+  for (const VisItField& f : kVisItFields) {
+    s += "v.";
+    s += f.name;
+    s += " = ";
+    std::visit(Overloaded{[&](Vec3d VisItView3D::*m) { s += fmtVec(v.*m, "(", ")"); },
+                          [&](std::array<double, 2> VisItView3D::*m) {
+                            // Appended piece by piece: GCC 12 reports a false -Wrestrict for "(" + std::string.
+                            s += '(';
+                            s += fmt((v.*m)[0]);
+                            s += ", ";
+                            s += fmt((v.*m)[1]);
+                            s += ')';
+                          },
+                          [&](double VisItView3D::*m) { s += fmt(v.*m); },
+                          [&](bool VisItView3D::*m) { s += v.*m ? "1" : "0"; }},
+               f.member);
+    s += "\n";
+  }
   s += "SetView3D(v)\n";
   return s;
 }
 
 ParaViewCamera parseParaViewCamera(std::string_view text, std::string_view source) {
-  return startsWithXml(text) ? paraViewFromPvcc(text, source) : paraViewFromJson(parseJson(text, source), source);
+  return startsWithXml(text) ? paraViewFromPvcc(text, source) : paraViewFromJson(json::parseStrict(text, source), source);
 }
 
 std::string paraViewCameraJson(const ParaViewCamera& c) {
@@ -442,13 +410,13 @@ std::string paraViewCameraPython(const ParaViewCamera& c) {
 }
 
 CameraDesc parseVrfCamera(std::string_view text, std::string_view source) {
-  const nlohmann::json root = parseJson(text, source);
+  const json::Json root = json::parseStrict(text, source);
   if (!root.is_object()) throwInputError(source, "", "must be a JSON object");
   const bool wholeScene = root.contains("camera") && root["camera"].is_object();
   // Reuse the scene parser for the schema: the camera goes into the built-in default scene.
-  nlohmann::json scene = nlohmann::json::parse(defaultSceneJson());
+  json::Json scene = json::parseStrict(render::defaultSceneJson(), "default scene");
   scene["camera"] = wholeScene ? root["camera"] : root;
-  const SceneDesc parsed = parseScene(scene.dump(), std::string(source));
+  const render::SceneDesc parsed = render::parseScene(scene.dump(), std::string(source));
   if (parsed.camera.automatic)
     throwInputError(source, "camera", "position and focal_point are needed to convert a camera");
   return parsed.camera.desc;
@@ -465,4 +433,4 @@ std::string vrfCameraJson(const CameraDesc& d) {
   return j.dump(2) + "\n";
 }
 
-}  // namespace vrf::render
+}  // namespace vrf::interchange

@@ -1,4 +1,4 @@
-#include "vrf/render/camera_exchange.h"
+#include "vrf/interchange/camera_exchange.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "vrf/core/error.h"
 
-namespace vrf::render {
+namespace vrf::interchange {
 namespace {
 
 constexpr double kTol = 1e-12;
@@ -345,4 +345,4 @@ TEST(CameraExchange, ReadsVrfCameraObjectsAndScenes) {
 }
 
 }  // namespace
-}  // namespace vrf::render
+}  // namespace vrf::interchange

@@ -19,12 +19,17 @@
 #include <array>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "vrf/render/camera.h"
 
-namespace vrf::render {
+namespace vrf::interchange {
 
-/// VisIt's View3DAttributes, field for field (defaults are VisIt's).
+using render::CameraDesc;
+using render::Projection;
+
+/// VisIt's View3DAttributes, field for field (defaults are VisIt's). visItViewFields() lists them
+/// once for every reader and writer.
 struct VisItView3D {
   Vec3d viewNormal{0.0, 0.0, 1.0};
   Vec3d focus{0.0, 0.0, 0.0};
@@ -45,6 +50,10 @@ struct VisItView3D {
   bool windowValid = false;
 };
 
+/// The View3DAttributes field names in VisIt's order, as the JSON, .session, JSON-writing and
+/// Python-writing code all use them (one table).
+std::vector<std::string_view> visItViewFieldNames();
+
 /// ParaView's RenderView camera properties (defaults are vtkCamera's).
 struct ParaViewCamera {
   Vec3d position{0.0, 0.0, 1.0};
@@ -57,7 +66,7 @@ struct ParaViewCamera {
 
 /// The CameraDesc that renders what VisIt shows for `view` (see the file comment). InputError
 /// naming `source` for a zero view normal, a view angle outside (0, 180), a non-positive parallel
-/// scale or zoom, a non-zero pan, shear or axis scaling.
+/// scale or zoom, a non-zero pan, shear or axis scaling, or a camera distance that overflows.
 CameraDesc toCameraDesc(const VisItView3D& view, std::string_view source = "VisIt view");
 
 /// The VisIt view of `desc`. With a `base`, the fields without a CameraDesc counterpart (clip
@@ -69,12 +78,14 @@ CameraDesc toCameraDesc(const VisItView3D& view, std::string_view source = "VisI
 /// (orthographic views encode it in the view angle: distance = parallelScale / tan(viewAngle / 2)).
 VisItView3D toVisItView(const CameraDesc& desc, const VisItView3D* base = nullptr);
 
-/// ParaView's camera is CameraDesc under other names.
-CameraDesc toCameraDesc(const ParaViewCamera& camera);
+/// ParaView's camera is CameraDesc under other names. InputError naming `source` when the
+/// position and focal point are too far apart for a double.
+CameraDesc toCameraDesc(const ParaViewCamera& camera, std::string_view source = "ParaView camera");
 /// The ParaView camera of `desc`.
 ParaViewCamera toParaViewCamera(const CameraDesc& desc);
 
-/// Reads a VisIt view from `text`: a JSON object with View3DAttributes' Python field names (all
+/// Reads a VisIt view from `text` (JSON read by the strict reader: duplicate keys, deep nesting and
+/// out-of-range numbers are refused): a JSON object with View3DAttributes' Python field names (all
 /// optional, unknown keys are an error; perspective etc. as true/false or 0/1; an object holding a
 /// "View3DAttributes" object also works), or a VisIt session / attribute XML file, whose first
 /// <Object name="View3DAttributes"> is used. Errors are InputErrors naming `source`.
@@ -86,7 +97,9 @@ std::string visItViewPython(const VisItView3D& view);
 
 /// Reads a ParaView camera: JSON with the pvpython property names (CameraPosition, ...; all
 /// optional, unknown keys are an error), or a .pvcc camera configuration (XML, the first
-/// <PVCameraConfiguration>, also inside a custom-viewpoints file).
+/// <PVCameraConfiguration>, also inside a custom-viewpoints file), whose <Proxy> must hold at least
+/// CameraPosition and CameraFocalPoint (ParaView always writes them; an empty or garbage proxy is
+/// refused rather than read as vtkCamera's default camera).
 ParaViewCamera parseParaViewCamera(std::string_view text, std::string_view source);
 /// The camera as JSON with the pvpython property names.
 std::string paraViewCameraJson(const ParaViewCamera& camera);
@@ -101,4 +114,4 @@ CameraDesc parseVrfCamera(std::string_view text, std::string_view source);
 /// The scene-file "camera" object of `desc` as JSON text.
 std::string vrfCameraJson(const CameraDesc& desc);
 
-}  // namespace vrf::render
+}  // namespace vrf::interchange
