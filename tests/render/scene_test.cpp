@@ -93,6 +93,62 @@ TEST(Scene, ErrorsNameTheKeyAndTheProblem) {
             "s.json: transfer_function.opacities: values must increase");
 }
 
+TEST(Scene, HostileNestingIsRefusedWhileParsing) {
+  // 100,000 levels used to crash (stack overflow in the recursive dump of the parsed document).
+  const std::string deep = R"({"input": "m.vtu", "optics": )" + std::string(100000, '[') + std::string(100000, ']') + "}";
+  EXPECT_EQ(errorOf(deep), "s.json: line 1, column 93: nested deeper than 64 levels");
+  EXPECT_NE(errorOf(R"({"input": "m.vtu"})", {"optics.albedo=" + std::string(100000, '[')}).find("nested deeper than 64 levels"),
+            std::string::npos);
+  std::string longKey = "frames";
+  for (int i = 0; i < 100; ++i) longKey += ".x";
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu"})", {longKey + "=1"}),
+            "s.json: --set " + longKey + ": more than 64 key components");
+}
+
+TEST(Scene, NumbersOutOfRangeAreInputErrors) {
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "sampling": {"step": 1e400}})"),
+            "s.json: sampling.step: number out of range: 1e400");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu"})", {"sampling.step=1e400"}),
+            "s.json: --set sampling.step: value: number out of range: 1e400");
+}
+
+TEST(Scene, DuplicateKeysAreRefused) {
+  EXPECT_EQ(errorOf("{\"input\": \"a.vtu\",\n \"input\": \"b.vtu\"}"),
+            "s.json: input: duplicate key (at line 1, column 2 and at line 2, column 2)");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "image": {"width": 8, "width": 9}})"),
+            "s.json: image.width: duplicate key (at line 1, column 30 and at line 1, column 42)");
+}
+
+TEST(Scene, TransferFunctionLengthIsCapped) {
+  const auto ramp = [](std::size_t n) {
+    std::string points;
+    for (std::size_t i = 0; i < n; ++i) points += (i ? ", [" : "[") + std::to_string(i) + ", 0.5]";
+    return R"({"input": "m.vtu", "transfer_function": {"opacities": [)" + points + "]}}";
+  };
+  EXPECT_EQ(parseScene(ramp(kMaxTransferFunctionPoints), "s.json").transferFunction.opacities.size(), 4096u);
+  EXPECT_EQ(errorOf(ramp(kMaxTransferFunctionPoints + 1)),
+            "s.json: transfer_function.opacities: at most 4096 control points, got 4097");
+}
+
+TEST(Scene, PathsWithNulAreRefusedInOneLine) {
+  EXPECT_EQ(errorOf(R"({"input": "mesh\u0000.vtu"})"),
+            "s.json: input: a file name must not contain a NUL character, got \"mesh\\u0000.vtu\"");
+  EXPECT_EQ(errorOf(R"({"input": {"file": "a\u0000b"}})"),
+            "s.json: input.file: a file name must not contain a NUL character, got \"a\\u0000b\"");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "output": "o\u0000.exr"})"),
+            "s.json: output: a file name must not contain a NUL character, got \"o\\u0000.exr\"");
+  EXPECT_EQ(errorOf(R"({"input": {"file": "m.vtu", "timesteps": ["t\u0000"]}})"),
+            "s.json: input.timesteps: a file name must not contain a NUL character, got \"t\\u0000\"");
+}
+
+TEST(Scene, CameraDistanceOverflowIsReportedAsSuch) {
+  // 1e308 is a finite double, but its distance to the focal point is not: this used to surface
+  // as "view_up must not be parallel" when the camera normalised the view direction to zero.
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "camera": {"position": [1e308, 1e308, 0], "focal_point": [0, 0, 0]}})"),
+            "s.json: camera.position: too far from camera.focal_point: their distance overflows a double");
+  EXPECT_NO_THROW(parseScene(R"({"input": "m.vtu", "camera": {"position": [1e150, 0, 0], "focal_point": [0, 0, 0]}})", "s.json"));
+}
+
 TEST(Scene, DefaultSceneParses) {
   const SceneDesc s = parseScene(defaultSceneJson(), "default");
   EXPECT_EQ(s.input.generator, "wavy-vortex");
