@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "vrf/core/error.h"
@@ -274,6 +275,11 @@ TEST(CameraExchange, ReadsParaViewJsonAndPvcc) {
       <Element index="1" value="40.74973775632195"/>
       <Element index="2" value="-20.24019652397463"/>
     </Property>
+    <Property name="CameraFocalPoint" id="6395.CameraFocalPoint" number_of_elements="3">
+      <Element index="0" value="0.5"/>
+      <Element index="1" value="0"/>
+      <Element index="2" value="-1"/>
+    </Property>
     <Property name="CameraViewAngle" id="6395.CameraViewAngle" number_of_elements="1">
       <Element index="0" value="22"/>
     </Property>
@@ -342,6 +348,111 @@ TEST(CameraExchange, ReadsVrfCameraObjectsAndScenes) {
   };
   EXPECT_EQ(fails(R"({"view_angle": 20})").rfind("cam.json: camera", 0), 0u);
   EXPECT_EQ(fails(R"({"position": [0, 1, 0], "focal_point": [0, 0, 0], "zoom": 2})").rfind("cam.json: camera.zoom", 0), 0u);
+}
+
+std::string errorOf(const std::function<void()>& read) {
+  try {
+    read();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(CameraExchange, EmptyOrGarbagePvccProxiesAreRefused) {
+  // Used to read as vtkCamera's default camera and exit 0.
+  EXPECT_EQ(errorOf([] { parseParaViewCamera("<PVCameraConfiguration><Proxy/></PVCameraConfiguration>", "e.pvcc"); }),
+            "e.pvcc: Property CameraPosition: missing from <PVCameraConfiguration><Proxy>");
+  EXPECT_EQ(errorOf([] {
+              parseParaViewCamera("<PVCameraConfiguration><Proxy>garbage<Foo/></Proxy></PVCameraConfiguration>", "g.pvcc");
+            }),
+            "g.pvcc: Property CameraPosition: missing from <PVCameraConfiguration><Proxy>");
+  EXPECT_EQ(errorOf([] {
+              parseParaViewCamera(paraViewCameraPvcc(ParaViewCamera{}).replace(
+                                      paraViewCameraPvcc(ParaViewCamera{}).find("CameraFocalPoint"), 16, "CameraFocalPoinX"),
+                                  "f.pvcc");
+            }),
+            "f.pvcc: Property CameraFocalPoint: missing from <PVCameraConfiguration><Proxy>");
+}
+
+TEST(CameraExchange, JsonCameraFilesUseTheStrictReader) {
+  EXPECT_EQ(errorOf([] { parseVisItView("{\"viewAngle\": 30,\n\"viewAngle\": 40}", "v.json"); }),
+            "v.json: viewAngle: duplicate key (at line 1, column 2 and at line 2, column 1)");
+  EXPECT_EQ(errorOf([] { parseParaViewCamera(R"({"CameraViewAngle": 1e400})", "p.json"); }),
+            "p.json: CameraViewAngle: number out of range: 1e400");
+  EXPECT_EQ(errorOf([] { parseVrfCamera(std::string(100000, '[') + std::string(100000, ']'), "c.json"); }),
+            "c.json: line 1, column 65: nested deeper than 64 levels");
+  EXPECT_EQ(errorOf([] { parseVisItView(R"({"View3DAttributes": {"viewAngle": 12}, "extra": 1})", "w.json"); }),
+            "w.json: extra: unknown key");
+  EXPECT_EQ(errorOf([] { parseVisItView(R"({"View3DAttributes": {"viewangle": 12}})", "w.json"); }),
+            "w.json: View3DAttributes.viewangle: unknown key");
+}
+
+TEST(CameraExchange, CameraDistanceOverflowIsReportedAsSuch) {
+  ParaViewCamera c;
+  c.position = Vec3d(1e308, 1e308, 0.0);
+  EXPECT_EQ(errorOf([&] { toCameraDesc(c, "p.json"); }), "p.json: CameraPosition: the camera distance overflows a double");
+  VisItView3D v;
+  v.parallelScale = 1e308;
+  v.viewAngle = 1e-3;  // distance = parallelScale / tan(viewAngle / 2) is past a double
+  EXPECT_EQ(errorOf([&] { toCameraDesc(v, "v.json"); }), "v.json: parallelScale: the camera distance overflows a double");
+}
+
+TEST(CameraExchange, OneFieldTableForEveryVisItReaderAndWriter) {
+  const std::vector<std::string_view> names = visItViewFieldNames();
+  // VisIt's View3DAttributes fields (visit/src/common/state/View3DAttributes.xml), in its order.
+  const std::vector<std::string_view> visit{"viewNormal", "focus", "viewUp", "viewAngle", "parallelScale",
+                                            "nearPlane", "farPlane", "imagePan", "imageZoom", "perspective",
+                                            "eyeAngle", "centerOfRotationSet", "centerOfRotation",
+                                            "axis3DScaleFlag", "axis3DScales", "shear", "windowValid"};
+  EXPECT_EQ(names, visit);
+  VisItView3D v = sampleView();
+  const std::string jsonText = visItViewJson(v);
+  const std::string python = visItViewPython(v);
+  std::string session = "<Object name=\"View3DAttributes\">";
+  std::size_t at = 0;
+  for (const std::string_view name : names) {
+    // Built by appending: GCC 12 reports a false -Wrestrict for "literal" + std::string.
+    std::string quoted(1, '"');
+    quoted.append(name).append("\":");
+    std::string assignment("\nv.");
+    assignment.append(name).append(" = ");
+    const std::size_t next = jsonText.find(quoted);
+    EXPECT_NE(next, std::string::npos) << name;
+    EXPECT_GT(next, at) << name << " out of order in the JSON";
+    at = next;
+    EXPECT_NE(python.find(assignment), std::string::npos) << name;
+  }
+  // Every field read back from a session: each one changed from VisIt's default.
+  session += R"(<Field name="viewNormal" type="doubleArray">0 -1 0</Field><Field name="focus" type="doubleArray">1 2 3</Field>
+<Field name="viewUp" type="doubleArray">0 0 1</Field><Field name="viewAngle" type="double">25</Field>
+<Field name="parallelScale" type="double">3</Field><Field name="nearPlane" type="double">-7</Field>
+<Field name="farPlane" type="double">9</Field><Field name="imagePan" type="doubleArray">0.5 0.25</Field>
+<Field name="imageZoom" type="double">2</Field><Field name="perspective" type="bool">false</Field>
+<Field name="eyeAngle" type="double">4</Field><Field name="centerOfRotationSet" type="bool">true</Field>
+<Field name="centerOfRotation" type="doubleArray">5 6 7</Field><Field name="axis3DScaleFlag" type="bool">true</Field>
+<Field name="axis3DScales" type="doubleArray">1 2 3</Field><Field name="shear" type="doubleArray">0.1 0 1</Field>
+<Field name="windowValid" type="bool">true</Field></Object>)";
+  const VisItView3D s = parseVisItView(session, "all.session");
+  expectVec(s.viewNormal, Vec3d(0, -1, 0), 0.0);
+  expectVec(s.focus, Vec3d(1, 2, 3), 0.0);
+  expectVec(s.viewUp, Vec3d(0, 0, 1), 0.0);
+  EXPECT_EQ(s.viewAngle, 25.0);
+  EXPECT_EQ(s.parallelScale, 3.0);
+  EXPECT_EQ(s.nearPlane, -7.0);
+  EXPECT_EQ(s.farPlane, 9.0);
+  EXPECT_EQ(s.imagePan[0], 0.5);
+  EXPECT_EQ(s.imagePan[1], 0.25);
+  EXPECT_EQ(s.imageZoom, 2.0);
+  EXPECT_FALSE(s.perspective);
+  EXPECT_EQ(s.eyeAngle, 4.0);
+  EXPECT_TRUE(s.centerOfRotationSet);
+  expectVec(s.centerOfRotation, Vec3d(5, 6, 7), 0.0);
+  EXPECT_TRUE(s.axis3DScaleFlag);
+  expectVec(s.axis3DScales, Vec3d(1, 2, 3), 0.0);
+  expectVec(s.shear, Vec3d(0.1, 0, 1), 0.0);
+  EXPECT_TRUE(s.windowValid);
+  expectSameView(parseVisItView(visItViewJson(s), "s.json"), s, 0.0);
 }
 
 }  // namespace
