@@ -1,5 +1,8 @@
-// `vrf info FILE`: counts, bounds, arrays with ranges, memory footprint and the validation report
-// of a mesh file, as text or (--json) as JSON. Keys are documented in README.md.
+// `vrf info FILE [--scene SCENE.json]`: counts, bounds, arrays with ranges, memory footprint and the
+// validation report of a mesh file, as text or (--json) as JSON, plus what a render of it would
+// resolve: the camera (automatic framing unless the scene gives one) and the default sample step.
+// The comparison scripts in tools/ ask for these instead of re-implementing vrf's rules. Keys are
+// documented in README.md.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -12,13 +15,19 @@
 #include "commands.h"
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
+#include "vrf/core/atomic_file.h"
+#include "vrf/interchange/camera_exchange.h"
 #include "vrf/io/mesh_reader.h"
+#include "vrf/mesh/cell_statistics.h"
+#include "vrf/render/render_job.h"
+#include "vrf/render/scene.h"
 
 namespace vrf::app {
 namespace {
 
 struct InfoOptions {
   std::string file;
+  std::string scene;  ///< Resolve this scene's camera instead of the default scene's.
   bool json = false;
   bool strict = false;
 };
@@ -121,6 +130,24 @@ nlohmann::json describe(const io::LoadedMesh& loaded, const std::string& file) {
           {"validation", validation}};
 }
 
+/// The camera and step a render of `mesh` would use: resolveCamera and the default step, the same
+/// code the renderer runs (render_job.cpp, mesh/cell_statistics.h).
+nlohmann::json describeRender(const mesh::HexMesh& mesh, const std::string& sceneFile) {
+  const render::SceneDesc scene =
+      sceneFile.empty() ? render::SceneDesc{} : render::parseScene(readWholeFile(sceneFile), sceneFile);
+  const double step = mesh::measureCells(mesh).defaultStep();
+  // An empty mesh has nothing to frame: no automatic camera.
+  const bool framed = !scene.camera.automatic || !mesh.bounds().empty();
+  const nlohmann::json camera =
+      framed ? nlohmann::json::parse(interchange::vrfCameraJson(render::resolveCamera(scene, mesh.bounds())))
+             : nlohmann::json(nullptr);
+  return {{"camera", camera},
+          {"camera_automatic", scene.camera.automatic},
+          {"image", {scene.image.width, scene.image.height}},
+          {"default_step", step},
+          {"default_unit_distance", 2.0 * step}};
+}
+
 std::string formatRange(const nlohmann::json& range) {
   if (range.is_null()) return "(no finite values)";
   char text[96];
@@ -152,6 +179,12 @@ void printText(const nlohmann::json& info) {
       std::cout << "\n";
     }
   }
+  if (const auto& c = info["camera"]; !c.is_null())
+    std::printf("  camera (%s): position [%.9g, %.9g, %.9g] focal point [%.9g, %.9g, %.9g]\n",
+                info["camera_automatic"].get<bool>() ? "automatic" : "scene", c["position"][0].get<double>(),
+                c["position"][1].get<double>(), c["position"][2].get<double>(), c["focal_point"][0].get<double>(),
+                c["focal_point"][1].get<double>(), c["focal_point"][2].get<double>());
+  std::printf("  default step: %.9g\n", info["default_step"].get<double>());
   std::printf("  memory: %.1f MiB (%.1f bytes/cell)\n",
               info["memory_bytes"].get<double>() / (1024.0 * 1024.0), info["bytes_per_cell"].get<double>());
   std::fflush(stdout);
@@ -171,10 +204,13 @@ void registerInfoCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("info", "Describe a mesh file: counts, bounds, arrays, memory, validation");
   cmd->add_option("file", options->file, "Mesh file (.vtk, .vtu, .pvtu)")->required();
   cmd->add_flag("--json", options->json, "Print JSON (keys documented in README.md)");
+  cmd->add_option("--scene", options->scene,
+                  "Report the camera this scene resolves to for FILE (default: the automatic camera at 512x512)");
   cmd->add_flag("--strict", options->strict, "Exit with status 1 if validation finds problems");
   cmd->callback([options] {
     io::LoadedMesh loaded = io::readMesh(options->file, {mesh::ValidationPolicy::Warn});
-    const nlohmann::json info = describe(loaded, options->file);
+    nlohmann::json info = describe(loaded, options->file);
+    info.update(describeRender(loaded.mesh, options->scene));
     if (options->json)
       std::cout << info.dump(2) << "\n";
     else
