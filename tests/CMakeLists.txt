@@ -75,4 +75,8 @@ if(VRF_FUZZ)
     target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
     target_compile_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
   endforeach()
+  # The scene parser and the camera files live above io.
+  foreach(fuzz_name scene_fuzz camera_file_fuzz)
+    target_link_libraries(${fuzz_name} PRIVATE vrf::interchange)
+  endforeach()
 endif()
