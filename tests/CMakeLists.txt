@@ -66,6 +66,20 @@ add_test(NAME threads_vs_ranks_dry_run
 set_tests_properties(threads_vs_ranks_dry_run PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION
   "# splits 4x1 binding=none x2\n[^\n]*--bind-to none [^\n]*-np 4 [^\n]* render [^\n]*--threads 1 [^\n]*--timings [^\n]*--set image.width=64 -o .*# splits 2x2 .*# splits 1x4 .*# baseline 1x1 ")
 
+# The ParaView / VisIt scripts' shared helpers, run against vrf (ParaView and VisIt themselves
+# are not needed); the scripts themselves must at least compile.
+find_program(VRF_PYTHON3 python3)
+if(VRF_PYTHON3)
+  add_test(NAME vrf_scene_tools_py
+           COMMAND ${VRF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/vrf_scene_tools_test.py $<TARGET_FILE:vrf>
+                   ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME reference_scripts_compile
+           COMMAND ${VRF_PYTHON3} -c "import ast, sys; [ast.parse(open(f).read(), f) for f in sys.argv[1:]]"
+                   ${CMAKE_SOURCE_DIR}/tools/paraview_render.py ${CMAKE_SOURCE_DIR}/tools/visit_render.py
+                   ${CMAKE_SOURCE_DIR}/tools/vrf_scene_tools.py)
+  set_tests_properties(vrf_scene_tools_py reference_scripts_compile PROPERTIES TIMEOUT 60)
+endif()
+
 if(VRF_FUZZ)
   file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*_fuzz.cpp)
   foreach(source IN LISTS fuzz_sources)

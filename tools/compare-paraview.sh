@@ -55,7 +55,7 @@ echo "== ParaView ($mapper)"
 # On a loaded machine pvpython sometimes connects before Xvfb is ready ("bad X server
 # connection"): try up to three times.
 for attempt in 1 2 3; do
-  if xvfb-run -a pvpython tools/paraview_render.py "$scene" --input "$out/hill.vtu" --mapper "$mapper" \
+  if xvfb-run -a pvpython tools/paraview_render.py "$scene" --input "$out/hill.vtu" --mapper "$mapper" --vrf "$vrf" \
        -o "$out/paraview.png" --linear-tiff "$out/paraview.tiff" --report "$out/paraview.json"; then
     break
   fi

@@ -4,7 +4,8 @@ reference image for `vrf compare` (see README.md, "Comparing with ParaView and V
 
 Usage (headless):
   xvfb-run -a pvpython tools/paraview_render.py SCENE.json --input DATA.vtu -o paraview.png \
-      [--linear-tiff paraview.tiff] [--mapper bunyk|projected-tetra|z-sweep|resample] [--report r.json]
+      [--linear-tiff paraview.tiff] [--mapper bunyk|projected-tetra|z-sweep|resample] [--report r.json] \
+      [--vrf build/release/vrf]
 
 What is taken from the vrf scene file (docs/scene.md):
   transfer_function.array / .component  the scalar: a point array, one component of it, or (the
@@ -13,11 +14,13 @@ What is taken from the vrf scene file (docs/scene.md):
   transfer_function.opacities           [[value, opacity], ...]  -> piecewise-linear opacity map
   transfer_function.unit_distance       -> ScalarOpacityUnitDistance
   camera.*                              position, focal point, view up, view angle, parallel scale,
-                                        projection; absent: vrf's automatic framing, reproduced here
+                                        projection; absent: vrf's automatic framing, asked of vrf
   image.width, image.height             screenshot size
   input.file, input.velocity_array      the mesh (unless --input is given) and the velocity name
 Defaults follow vrf's: a black-to-white colour ramp and a 0-to-1 opacity ramp over the scalar's
-range, unit distance = mean over cells of the shortest edge. Background black, no shading, no
+range; the camera and the default unit distance come from `vrf info --json MESH --scene SCENE`
+(tools/vrf_scene_tools.py), so vrf's framing rule lives in its C++ only. --vrf (or $VRF) names the
+vrf executable; default build/release/vrf. Background black, no shading, no
 FXAA, no tone mapping, no orientation axes: the picture holds only the volume integral.
 
 Why a linear TIFF: ParaView blends transfer-function colours in its framebuffer with no display
@@ -30,24 +33,14 @@ Only the scalar model has a ParaView counterpart; the flake models (tensor, eige
 """
 import argparse
 import json
-import math
 import os
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from vrf_scene_tools import find_vrf, load_scene, resolved_render, scene_get, vector  # noqa: E402
 
-def load_scene(path):
-    with open(path) as f:
-        return json.load(f)
-
-
-def scene_get(scene, dotted, default=None):
-    node = scene
-    for key in dotted.split("."):
-        if not isinstance(node, dict) or key not in node:
-            return default
-        node = node[key]
-    return node
+PROG = "paraview_render.py"
 
 
 def parse_args(argv):
@@ -59,6 +52,8 @@ def parse_args(argv):
     p.add_argument("--mapper", default="bunyk", choices=sorted(MAPPERS),
                    help="ParaView unstructured volume mapper (default: bunyk, the CPU ray caster)")
     p.add_argument("--report", help="write what was done as JSON")
+    p.add_argument("--vrf", help="the vrf executable that resolves the camera and unit distance "
+                                 "(default: $VRF, else build/release/vrf)")
     return p.parse_args(argv)
 
 
@@ -70,100 +65,10 @@ MAPPERS = {
 }
 
 
-def vector(value, n, what):
-    if not isinstance(value, list) or len(value) != n or not all(isinstance(v, (int, float)) for v in value):
-        sys.exit("paraview_render.py: error: %s must be a list of %d numbers" % (what, n))
-    return [float(v) for v in value]
-
-
-def mesh_bounds(data_information):
-    b = data_information.GetBounds()
-    return [b[0], b[2], b[4]], [b[1], b[3], b[5]]
-
-
-def sub(a, b):
-    return [x - y for x, y in zip(a, b)]
-
-
-def dot(a, b):
-    return sum(x * y for x, y in zip(a, b))
-
-
-def cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-
-
-def normalized(a):
-    n = math.sqrt(dot(a, a))
-    return [x / n for x in a] if n > 0 else a
-
-
-def automatic_camera(scene, lower, upper):
-    """vrf's automatic camera (render_job.cpp resolveCamera, camera.cpp frameBounds): look along +y
-    (or +x when view_up is near y) at the bounds centre from radius / sin(angle / 2); orthographic
-    fits the projected box with a 5 % margin."""
-    up = vector(scene_get(scene, "camera.view_up", [0, 0, 1]), 3, "camera.view_up")
-    angle = float(scene_get(scene, "camera.view_angle", 30.0))
-    projection = scene_get(scene, "camera.projection", "perspective")
-    direction = [0.0, 1.0, 0.0]
-    if abs(dot(normalized(up), direction)) > 0.99:
-        direction = [1.0, 0.0, 0.0]
-    centre = [0.5 * (l + u) for l, u in zip(lower, upper)]
-    radius = max(0.5 * math.sqrt(dot(sub(upper, lower), sub(upper, lower))), 1e-30)
-    distance = radius / math.sin(math.radians(angle) / 2.0)
-    camera = {"position": [c - distance * d for c, d in zip(centre, direction)], "focal_point": centre,
-              "view_up": up, "view_angle": angle, "parallel_scale": radius, "projection": projection}
-    if projection == "orthographic":
-        width = int(scene_get(scene, "image.width", 512))
-        height = int(scene_get(scene, "image.height", 512))
-        aspect = float(width) / height
-        right = normalized(cross(direction, up))
-        true_up = cross(right, direction)
-        half_right = half_up = 0.0
-        for corner in range(8):
-            p = [upper[i] if corner & (1 << i) else lower[i] for i in range(3)]
-            half_right = max(half_right, abs(dot(sub(p, centre), right)))
-            half_up = max(half_up, abs(dot(sub(p, centre), true_up)))
-        camera["parallel_scale"] = 1.05 * max(half_up, half_right / aspect, 1e-30)
-    return camera
-
-
-def resolve_camera(scene, lower, upper):
-    position = scene_get(scene, "camera.position")
-    focal = scene_get(scene, "camera.focal_point")
-    if (position is None) != (focal is None):
-        sys.exit("paraview_render.py: error: camera.position and camera.focal_point come together")
-    if position is None:
-        return automatic_camera(scene, lower, upper)
-    return {"position": vector(position, 3, "camera.position"), "focal_point": vector(focal, 3, "camera.focal_point"),
-            "view_up": vector(scene_get(scene, "camera.view_up", [0, 0, 1]), 3, "camera.view_up"),
-            "view_angle": float(scene_get(scene, "camera.view_angle", 30.0)),
-            "parallel_scale": float(scene_get(scene, "camera.parallel_scale", 1.0)),
-            "projection": scene_get(scene, "camera.projection", "perspective")}
-
-
-def mean_shortest_edge(grid):
-    """vrf's default unit distance: the mean over hexahedra of their shortest non-degenerate edge
-    (mesh/cell_statistics.h; twice the default sample step)."""
-    edges = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
-    points = grid.GetPoints()
-    total, cells = 0.0, 0
-    for c in range(grid.GetNumberOfCells()):
-        ids = grid.GetCell(c).GetPointIds()
-        if ids.GetNumberOfIds() != 8:
-            continue
-        corners = [points.GetPoint(ids.GetId(i)) for i in range(8)]
-        lengths = [math.sqrt(dot(sub(corners[b], corners[a]), sub(corners[b], corners[a]))) for a, b in edges]
-        positive = [l for l in lengths if l > 0.0]
-        if positive:
-            total += min(positive)
-            cells += 1
-    return total / cells if cells else 1.0
-
-
 def main(argv):
     args = parse_args(argv)
     scene = load_scene(args.scene)
+    vrf = find_vrf(args.vrf)
     model = scene.get("model", "tensor")
     if model != "scalar":
         print("paraview_render.py: warning: scene model is %r; ParaView renders it as the scalar model" % model,
@@ -216,11 +121,13 @@ def main(argv):
 
     colors = scene_get(scene, "transfer_function.colors") or [[scalar_range[0], 0, 0, 0], [scalar_range[1], 1, 1, 1]]
     opacities = scene_get(scene, "transfer_function.opacities") or [[scalar_range[0], 0], [scalar_range[1], 1]]
+    # The camera and the default unit distance vrf itself would use for this mesh and scene.
+    resolved = resolved_render(vrf, input_path, args.scene, PROG)
     unit_distance = float(scene_get(scene, "transfer_function.unit_distance", 0.0) or 0.0)
     unit_source = "scene"
     if unit_distance <= 0.0:
-        unit_distance = mean_shortest_edge(servermanager.Fetch(reader))
-        unit_source = "mean shortest cell edge (vrf default)"
+        unit_distance = resolved["default_unit_distance"]
+        unit_source = "vrf default (vrf info: default_unit_distance)"
 
     view = pv.CreateView("RenderView")
     view.ViewSize = [width, height]
@@ -244,16 +151,15 @@ def main(argv):
     lut.ColorSpace = "RGB"
     lut.Discretize = 0
     lut.UseLogScale = 0
-    lut.RGBPoints = [float(v) for point in colors for v in vector(point, 4, "transfer_function.colors entry")]
+    lut.RGBPoints = [float(v) for point in colors for v in vector(point, 4, "transfer_function.colors entry", PROG)]
     lut.ScalarRangeInitialized = 1
     pwf = pv.GetOpacityTransferFunction(scalar)
-    pwf.Points = [float(v) for point in opacities for v in vector(point, 2, "transfer_function.opacities entry") + [0.5, 0.0]]
+    pwf.Points = [float(v) for point in opacities for v in vector(point, 2, "transfer_function.opacities entry", PROG) + [0.5, 0.0]]
     pwf.ScalarRangeInitialized = 1
     display.LookupTable = lut
     display.ScalarOpacityFunction = pwf
 
-    lower, upper = mesh_bounds(reader.GetDataInformation())
-    camera = resolve_camera(scene, lower, upper)
+    camera = resolved["camera"]
     view.CameraPosition = camera["position"]
     view.CameraFocalPoint = camera["focal_point"]
     view.CameraViewUp = camera["view_up"]

@@ -8,7 +8,7 @@ and check the points marked ASSUMPTION below.
 
 Usage:
   visit -nowin -cli -s tools/visit_render.py SCENE.json --input DATA.vtu -o visit.png \
-      [--linear-tiff visit.tiff] [--samples-per-ray N]
+      [--linear-tiff visit.tiff] [--samples-per-ray N] [--vrf build/release/vrf]
 
 Mapping of the vrf scene (docs/scene.md):
   transfer_function.array/.component  -> a scalar expression: magnitude(velocity) by default,
@@ -16,10 +16,14 @@ Mapping of the vrf scene (docs/scene.md):
   transfer_function.colors            -> colorControlPoints (Linear smoothing) over
                                          colorVarMin..colorVarMax = first..last control value
   transfer_function.opacities         -> freeformOpacity (256 entries) over opacityVarMin..Max
-  transfer_function.unit_distance     -> folded into the opacity table (see below)
-  camera.*                            -> View3DAttributes as `vrf camera convert --to visit` does
-                                         (viewNormal, focus, viewUp, viewAngle, parallelScale,
-                                         perspective), near/far planes tight around the mesh
+  transfer_function.unit_distance     -> folded into the opacity table (see below); absent: vrf's
+                                         default, from `vrf info --json`
+  camera.*                            -> the camera vrf resolves (`vrf info --json MESH --scene
+                                         SCENE`: the scene's, or vrf's automatic framing), turned
+                                         into View3DAttributes by `vrf camera convert --to visit`;
+                                         near/far planes tight around the mesh
+The conversion rules live in vrf's C++ only (tools/vrf_scene_tools.py asks the executable; --vrf or
+$VRF names it).
   image.width/height                  -> SaveWindowAttributes width/height (no screen capture)
 
 Opacity and unit distance. ParaView and vrf give a sample of opacity a over a segment of length L
@@ -42,13 +46,17 @@ import sys
 import zlib
 
 
-def scene_get(scene, dotted, default=None):
-    node = scene
-    for key in dotted.split("."):
-        if not isinstance(node, dict) or key not in node:
-            return default
-        node = node[key]
-    return node
+def _tools_dir():
+    try:
+        return os.path.dirname(os.path.abspath(__file__))
+    except NameError:  # ASSUMPTION: VisIt's -s may not set __file__; run from the repository root
+        return os.path.join(os.getcwd(), "tools")
+
+
+sys.path.insert(0, _tools_dir())
+from vrf_scene_tools import find_vrf, piecewise, resolved_render, scene_get, visit_view  # noqa: E402
+
+PROG = "visit_render.py"
 
 
 def fail(message):
@@ -64,6 +72,7 @@ def parse_args(argv):
     p.add_argument("-o", "--output", required=True, help="PNG screenshot")
     p.add_argument("--linear-tiff", help="also write the screenshot as float TIFF (code / 255, linear)")
     p.add_argument("--samples-per-ray", type=int, default=1000)
+    p.add_argument("--vrf", help="the vrf executable (default: $VRF, else build/release/vrf)")
     return p.parse_args(argv)
 
 
@@ -77,17 +86,6 @@ def dot(a, b):
 
 def norm(a):
     return math.sqrt(dot(a, a))
-
-
-def piecewise(points, value):
-    """vrf's piecewise-linear transfer function with clamped ends (points: [[v, y...], ...])."""
-    if value <= points[0][0]:
-        return points[0][1:]
-    for lo, hi in zip(points, points[1:]):
-        if value <= hi[0]:
-            t = 0.0 if hi[0] == lo[0] else (value - lo[0]) / (hi[0] - lo[0])
-            return [a + t * (b - a) for a, b in zip(lo[1:], hi[1:])]
-    return points[-1][1:]
 
 
 # --- PNG (8-bit RGB/RGBA, as VisIt saves) to float TIFF, in plain Python -----------------------
@@ -167,17 +165,15 @@ def main(argv):
     args = parse_args(argv)
     with open(args.scene) as f:
         scene = json.load(f)
-    width = int(scene_get(scene, "image.width", 512))
-    height = int(scene_get(scene, "image.height", 512))
-    position = scene_get(scene, "camera.position")
-    focus = scene_get(scene, "camera.focal_point")
-    if position is None or focus is None:
-        fail("the scene must give camera.position and camera.focal_point (vrf's automatic camera is not reproduced here)")
+    vrf = find_vrf(args.vrf)
+    resolved = resolved_render(vrf, os.path.abspath(args.input), args.scene, PROG)
+    width, height = resolved["image"]
+    camera = resolved["camera"]
     colors = scene_get(scene, "transfer_function.colors")
     opacities = scene_get(scene, "transfer_function.opacities")
-    unit = float(scene_get(scene, "transfer_function.unit_distance", 0.0) or 0.0)
-    if not colors or not opacities or unit <= 0.0:
-        fail("the scene must give transfer_function.colors, .opacities and .unit_distance explicitly")
+    unit = float(scene_get(scene, "transfer_function.unit_distance", 0.0) or 0.0) or resolved["default_unit_distance"]
+    if not colors or not opacities:
+        fail("the scene must give transfer_function.colors and .opacities explicitly")
 
     if OpenDatabase(os.path.abspath(args.input)) != 1:  # noqa: F821 (VisIt CLI built-ins)
         fail("%s: VisIt cannot open this file" % args.input)
@@ -190,25 +186,14 @@ def main(argv):
     # value, unlike vrf (which uses the value itself); give component 0 for signed scalars.
     AddPlot("Volume", "vrf_scalar")  # noqa: F821
 
-    # View: as vrf's camera exchange (render/camera_exchange.cpp toVisItView).
-    offset = sub(position, focus)
-    distance = norm(offset)
+    # View: vrf's camera exchange (`vrf camera convert --from vrf --to visit`), field for field.
+    fields = visit_view(vrf, camera, PROG)
     view = View3DAttributes()  # noqa: F821
-    view.viewNormal = tuple(x / distance for x in offset)
-    view.focus = tuple(focus)
-    view.viewUp = tuple(scene_get(scene, "camera.view_up", [0, 0, 1]))
-    perspective = scene_get(scene, "camera.projection", "perspective") == "perspective"
-    angle = float(scene_get(scene, "camera.view_angle", 30.0))
-    view.perspective = 1 if perspective else 0
-    if perspective:
-        view.viewAngle = angle
-        view.parallelScale = distance * math.tan(math.radians(angle) / 2.0)
-    else:
-        scale = float(scene_get(scene, "camera.parallel_scale", 1.0))
-        view.parallelScale = scale
-        view.viewAngle = 2.0 * math.degrees(math.atan(scale / distance))
-    view.imageZoom = 1
-    view.imagePan = (0, 0)
+    for name, value in fields.items():
+        setattr(view, name, tuple(value) if isinstance(value, list) else int(value) if isinstance(value, bool) else value)
+    perspective = bool(fields["perspective"])
+    focus = camera["focal_point"]
+    distance = norm(sub(camera["position"], focus))
     # Near and far planes (distances from the focus, toward the camera negative) tight around the
     # mesh's bounding sphere: the ray caster's samples lie between them.
     SetActivePlots(0)  # noqa: F821
