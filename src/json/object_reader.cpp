@@ -82,11 +82,11 @@ bool ObjectReader::string(const std::string& key, std::string& out) {
   return true;
 }
 
-bool ObjectReader::filePath(const std::string& key, std::string& out) {
+bool ObjectReader::nameOrPath(const std::string& key, std::string& out) {
   std::string text;
   if (!string(key, text)) return false;
   if (text.find('\0') != std::string::npos)
-    fail(keyPath(key), "a file name must not contain a NUL character, got \"" + printable(text) + "\"");
+    fail(keyPath(key), "must not contain a NUL character (a name or path ends there), got \"" + printable(text) + "\"");
   out = std::move(text);
   return true;
 }

@@ -35,12 +35,12 @@ void readInput(ObjectReader& root, InputDesc& input, const std::string& source) 
   const Json* v = root.get("input");
   if (!v) return;
   if (v->is_string()) {
-    root.filePath("input", input.file);
+    root.nameOrPath("input", input.file);
     return;
   }
   ObjectReader in(*v, "input", source, kSchemaHint);
-  in.filePath("file", input.file);
-  in.string("generator", input.generator);
+  in.nameOrPath("file", input.file);
+  in.nameOrPath("generator", input.generator);
   if (const Json* r = in.get("resolution")) {
     input.resolution.clear();
     const auto bad = [&] { in.fail("input.resolution", "must be a positive integer or an array of 3"); };
@@ -68,14 +68,14 @@ void readInput(ObjectReader& root, InputDesc& input, const std::string& source) 
       input.parameters[key] = value.is_string() ? value.get<std::string>() : value.dump();
     }
   }
-  in.string("velocity_array", input.velocityArray);
-  in.string("gradient_array", input.gradientArray);
+  in.nameOrPath("velocity_array", input.velocityArray);
+  in.nameOrPath("gradient_array", input.gradientArray);
   if (const Json* t = in.get("timesteps")) {
     if (!t->is_array()) in.fail("input.timesteps", "must be an array of file names");
     for (const Json& e : *t) {
       if (!e.is_string()) in.fail("input.timesteps", "must be an array of file names");
       if (e.get_ref<const std::string&>().find('\0') != std::string::npos)
-        in.fail("input.timesteps", "a file name must not contain a NUL character, got \"" +
+        in.fail("input.timesteps", "must not contain a NUL character (a name or path ends there), got \"" +
                                        json::printable(e.get_ref<const std::string&>()) + "\"");
       input.timesteps.push_back(e.get<std::string>());
     }
@@ -306,7 +306,7 @@ SceneDesc parseScene(const std::string& jsonText, const std::string& source,
   r.choice("model", scene.model, kModels);
   r.choice("placement", scene.placement, kPlacements);
   r.choice("preset", scene.preset, kPresets);
-  r.filePath("output", scene.output);
+  r.nameOrPath("output", scene.output);
   r.integer("threads", scene.threads, 0, 4096);
 
   {
@@ -375,7 +375,7 @@ SceneDesc parseScene(const std::string& jsonText, const std::string& source,
   {
     ObjectReader t = r.child("transfer_function");
     TransferFunctionSettings& s = scene.transferFunction;
-    t.string("array", s.array);
+    t.nameOrPath("array", s.array);
     t.integer("component", s.component, -1, 8);
     if (const Json* v = t.get("colors")) s.colors = readColorPoints(*v, t);
     if (const Json* v = t.get("opacities")) s.opacities = readOpacityPoints(*v, t);

@@ -32,7 +32,7 @@ TEST(ObjectReader, ReadsTypedFieldsAndLeavesAbsentOnesAlone) {
   EXPECT_TRUE(r.integer("i", i, 0, 10));
   EXPECT_TRUE(r.boolean("b", b));
   EXPECT_TRUE(r.flag("f", f));
-  EXPECT_TRUE(r.filePath("s", s));
+  EXPECT_TRUE(r.nameOrPath("s", s));
   EXPECT_TRUE(r.vec3("v", v));
   EXPECT_TRUE(r.numbers("a", a));
   EXPECT_NO_THROW(r.finish());
@@ -63,8 +63,8 @@ TEST(ObjectReader, ErrorsNameTheKeyPath) {
 }
 
 TEST(ObjectReader, FilePathsRefuseNul) {
-  EXPECT_EQ(errorOf(R"({"p": "mesh\u0000.vtu"})", [](ObjectReader& r) { std::string p; r.filePath("p", p); }),
-            "f.json: top.p: a file name must not contain a NUL character, got \"mesh\\u0000.vtu\"");
+  EXPECT_EQ(errorOf(R"({"p": "mesh\u0000.vtu"})", [](ObjectReader& r) { std::string p; r.nameOrPath("p", p); }),
+            "f.json: top.p: must not contain a NUL character (a name or path ends there), got \"mesh\\u0000.vtu\"");
   std::string text;
   EXPECT_EQ(errorOf(R"({"p": "mesh\u0000.vtu"})", [&](ObjectReader& r) { r.string("p", text); }), "");
   EXPECT_EQ(text.size(), 9u);  // plain strings may hold anything

@@ -132,13 +132,15 @@ TEST(Scene, TransferFunctionLengthIsCapped) {
 
 TEST(Scene, PathsWithNulAreRefusedInOneLine) {
   EXPECT_EQ(errorOf(R"({"input": "mesh\u0000.vtu"})"),
-            "s.json: input: a file name must not contain a NUL character, got \"mesh\\u0000.vtu\"");
+            "s.json: input: must not contain a NUL character (a name or path ends there), got \"mesh\\u0000.vtu\"");
   EXPECT_EQ(errorOf(R"({"input": {"file": "a\u0000b"}})"),
-            "s.json: input.file: a file name must not contain a NUL character, got \"a\\u0000b\"");
+            "s.json: input.file: must not contain a NUL character (a name or path ends there), got \"a\\u0000b\"");
   EXPECT_EQ(errorOf(R"({"input": "m.vtu", "output": "o\u0000.exr"})"),
-            "s.json: output: a file name must not contain a NUL character, got \"o\\u0000.exr\"");
+            "s.json: output: must not contain a NUL character (a name or path ends there), got \"o\\u0000.exr\"");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu", "transfer_function": {"array": "p\u0000"}})"),
+            "s.json: transfer_function.array: must not contain a NUL character (a name or path ends there), got \"p\\u0000\"");
   EXPECT_EQ(errorOf(R"({"input": {"file": "m.vtu", "timesteps": ["t\u0000"]}})"),
-            "s.json: input.timesteps: a file name must not contain a NUL character, got \"t\\u0000\"");
+            "s.json: input.timesteps: must not contain a NUL character (a name or path ends there), got \"t\\u0000\"");
 }
 
 TEST(Scene, CameraDistanceOverflowIsReportedAsSuch) {

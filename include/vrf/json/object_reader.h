@@ -39,8 +39,9 @@ class ObjectReader {
   /// true / false, or 0 / 1 as VisIt's and ParaView's Python print them.
   bool flag(const std::string& key, bool& out);
   bool string(const std::string& key, std::string& out);
-  /// A string naming a file: refused when it holds a NUL (the OS would cut it there).
-  bool filePath(const std::string& key, std::string& out);
+  /// A string naming a file or an array: refused when it holds a NUL (the OS and every message
+  /// would cut it there).
+  bool nameOrPath(const std::string& key, std::string& out);
   bool vec3(const std::string& key, Vec3d& out);
   template <std::size_t N>
   bool numbers(const std::string& key, std::array<double, N>& out);
