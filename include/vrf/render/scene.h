@@ -6,10 +6,8 @@
 
 #include <array>
 #include <cstddef>
-#include <functional>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "vrf/accel/cell_traversal.h"
