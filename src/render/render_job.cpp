@@ -204,10 +204,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
       if (geometryChanged) {
         start = Clock::now();
         traversal.reset();
-        if (!mesh.cells.empty())
-          traversal = accel::makeCellTraversal(mesh, scene.sampling.traversal == TraversalKind::AllHits
-                                                         ? accel::TraversalKind::AllHits
-                                                         : accel::TraversalKind::FaceWalk);
+        if (!mesh.cells.empty()) traversal = accel::makeCellTraversal(mesh, scene.sampling.traversal);
         report.times.bvh += secondsSince(start);
         report.accelBytes = traversal ? traversal->memoryBytes() : 0;
         ++report.traversalBuilds;
