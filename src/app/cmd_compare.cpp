@@ -18,10 +18,12 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "vrf/core/atomic_file.h"
+#include "vrf/core/output_plan.h"
 #include "vrf/core/error.h"
 #include "vrf/image/image_compare.h"
 #include "vrf/image/image_file.h"
@@ -159,14 +161,24 @@ void printText(const image::CompareMetrics& m, const CompareOptions& o, const Si
   std::printf("result: %s%s\n", verdict.c_str(), failed.empty() ? "" : ")");
 }
 
-void writeDiff(const image::Image& a, const image::Image& b, const CompareOptions& o) {
+/// The --diff output, checked before the images are read: not one of them, not a device or FIFO.
+std::optional<std::size_t> planDiff(OutputPlan& plan, const CompareOptions& o) {
+  if (o.diff.empty()) return std::nullopt;
+  plan.addInput(o.a);
+  plan.addInput(o.b);
+  return plan.addOutput(o.diff, "--diff");
+}
+
+void writeDiff(const image::Image& a, const image::Image& b, const CompareOptions& o, OutputPlan& plan,
+               std::size_t diff) {
   const image::EncodedPreview map = image::differenceHeatMap(a, b, o.diffScale);
-  AtomicOutputFile file(o.diff);
-  file.write(image::encodePng(map, o.diff));
-  file.commit();
+  plan.open(diff).write(image::encodePng(map, o.diff));
+  plan.commit();
 }
 
 void runCompare(const CompareOptions& o) {
+  OutputPlan plan;
+  const std::optional<std::size_t> diff = planDiff(plan, o);
   Side a = readSide(o.a, o);
   Side b = readSide(o.b, o);
   const bool sameSize = a.image.width() == b.image.width() && a.image.height() == b.image.height();
@@ -182,7 +194,7 @@ void runCompare(const CompareOptions& o) {
                         sizeText(a.image.width(), a.image.height()) + " (use --resize-reference or --crop)");
   }
   const image::CompareMetrics metrics = image::compareImages(a.image, b.image, o.pixelThreshold);
-  if (!o.diff.empty()) writeDiff(a.image, b.image, o);
+  if (diff) writeDiff(a.image, b.image, o, plan, *diff);
   const std::vector<std::string> failed = failures(metrics, o);
   if (o.json)
     std::cout << toJson(metrics, o, a, b, failed).dump(2) << "\n";

@@ -11,6 +11,8 @@
 
 #include "commands.h"
 #include "vrf/core/error.h"
+#include "vrf/core/output_plan.h"
+#include "vrf/io/mesh_files.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/vtu_writer.h"
 #include "vrf/orientation/derive_pipeline.h"
@@ -102,9 +104,14 @@ orientation::DeriveOptions toPipelineOptions(const DeriveCliOptions& o) {
 
 void run(const DeriveCliOptions& o) {
   const orientation::DeriveOptions options = toPipelineOptions(o);
+  // The output is checked before the (long) derivation: not an input, not a device or FIFO.
+  OutputPlan plan;
+  for (const std::filesystem::path& file : io::meshFiles(o.input)) plan.addInput(file);
+  const std::size_t output = plan.addOutput(o.output, "-o");
   const io::LoadedMesh loaded = io::readMesh(o.input);
   const orientation::DeriveResult r = orientation::deriveMesh(loaded.mesh, options);
-  io::writeVtu(r.mesh, o.output);
+  io::writeVtu(r.mesh, plan.open(output));
+  plan.commit();
   std::printf("%s: %zu nodes, %zu cells (%llu removed); method %s; vrf_case iso %llu, 1: %llu, 2: %llu, 3: %llu\n",
               o.output.c_str(), r.mesh.nodeCount(), r.mesh.cellCount(),
               static_cast<unsigned long long>(r.cellsRemoved), o.method.c_str(),

@@ -8,6 +8,8 @@
 #include <string>
 
 #include "commands.h"
+#include "vrf/core/output_plan.h"
+#include "vrf/io/mesh_files.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/pvtu_writer.h"
 
@@ -23,12 +25,14 @@ struct PartitionOptions {
 };
 
 void runPartition(const PartitionOptions& o) {
+  OutputPlan plan;
+  for (const std::filesystem::path& file : io::meshFiles(o.input)) plan.addInput(file);
   const io::LoadedMesh loaded = io::readMesh(o.input);
   io::PvtuWriteOptions options;
   options.pieces = o.pieces;
   options.globalIds = !o.noGlobalIds;
   options.vtu.compress = !o.noCompress;
-  const auto pieces = io::writePvtu(loaded.mesh, o.output, options);
+  const auto pieces = io::writePvtu(loaded.mesh, o.output, options, plan);
   std::printf("wrote %s: %zu pieces, %zu cells, %s\n", o.output.c_str(), pieces.size(), loaded.mesh.cellCount(),
               options.globalIds ? "with GlobalNodeIds" : "without GlobalNodeIds (merge by coordinates)");
 }

@@ -60,6 +60,7 @@ void runRender(const RenderOptions& o) {
   job.quiet = o.quiet;
   job.validation = o.invalid == "warn" ? mesh::ValidationPolicy::Warn : mesh::ValidationPolicy::Error;
   job.timingsPath = o.timings;
+  if (!o.scene.empty()) job.inputPaths.push_back(o.scene);
   const auto reportFiles = [&](const render::RenderReport& report) {
     if (!o.quiet)
       for (const auto& file : report.exrFiles) std::fprintf(stderr, "vrf: wrote %s\n", file.c_str());

@@ -8,9 +8,12 @@
 
 #include "commands.h"
 #include "vrf/core/error.h"
+#include "vrf/core/signal_cleanup.h"
 #include "vrf/core/version_config.h"
 
 int main(int argc, char** argv) {
+  // SIGINT/SIGTERM remove the temporaries of outputs being written, then exit 128 + signal.
+  vrf::installSignalCleanup();
   CLI::App app{"vrf " VRF_VERSION_STRING
                ": virtual rheoscopic fluid rendering of unstructured hexahedral meshes"};
   app.set_version_flag("--version", "vrf " VRF_VERSION_STRING);

@@ -1,18 +1,48 @@
 #include "vrf/core/atomic_file.h"
 
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <random>
 
 #include "vrf/core/error.h"
+#include "vrf/core/signal_cleanup.h"
 
 namespace vrf {
 namespace {
 
+namespace fs = std::filesystem;
+
 std::string systemReason() { return std::strerror(errno); }
+
+/// What is at `path` when it is not a regular file, for the refusal message.
+std::string describeNonRegular(const struct stat& info) {
+  if (S_ISDIR(info.st_mode)) return "a directory";
+  if (S_ISCHR(info.st_mode)) return "a character device";
+  if (S_ISBLK(info.st_mode)) return "a block device";
+  if (S_ISFIFO(info.st_mode)) return "a FIFO";
+  if (S_ISSOCK(info.st_mode)) return "a socket";
+  return "not a regular file";
+}
+
+/// The PID in a scratch name's tail "PID.N" (after ".NAME.KIND."), or 0 when it is not one.
+pid_t scratchOwner(std::string_view tail) {
+  const std::size_t dot = tail.find('.');
+  if (dot == std::string_view::npos || dot == 0 || dot + 1 == tail.size()) return 0;
+  for (char c : tail.substr(dot + 1))
+    if (c < '0' || c > '9') return 0;
+  long pid = 0;
+  const auto [end, error] = std::from_chars(tail.data(), tail.data() + dot, pid);
+  if (error != std::errc() || end != tail.data() + dot || pid <= 0) return 0;
+  return static_cast<pid_t>(pid);
+}
+
+bool processIsGone(pid_t pid) { return ::kill(pid, 0) != 0 && errno == ESRCH; }
 
 }  // namespace
 
@@ -30,11 +60,49 @@ std::filesystem::path siblingScratchPath(const std::filesystem::path& target, st
   return target.parent_path() / name;
 }
 
-AtomicOutputFile::AtomicOutputFile(std::filesystem::path target)
-    : target_(std::move(target)), temporary_(siblingScratchPath(target_, "tmp")) {
-  file_ = std::fopen(temporary_.c_str(), "wb");
-  if (file_ == nullptr)
+void requireReplaceableTarget(const std::filesystem::path& target) {
+  struct stat info {};
+  if (::stat(target.c_str(), &info) != 0) {
+    if (errno == ENOENT) return;  // nothing there yet (or a dangling link, which rename replaces)
+    throwInputError(target.string(), "output", "cannot inspect the output path: " + systemReason());
+  }
+  if (!S_ISREG(info.st_mode))
+    throwInputError(target.string(), "output",
+                    "is " + describeNonRegular(info) + ", not a regular file: refusing to replace it");
+}
+
+int removeStaleScratchFiles(const std::filesystem::path& target) {
+  const fs::path directory = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::string prefix = ".";
+  prefix += target.filename().string();
+  prefix += '.';
+  int removed = 0;
+  std::error_code error;
+  for (fs::directory_iterator it(directory, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string_view rest = std::string_view(name).substr(prefix.size());
+    for (std::string_view kind : {std::string_view("tmp."), std::string_view("spool.")}) {
+      if (rest.substr(0, kind.size()) != kind) continue;
+      const pid_t owner = scratchOwner(rest.substr(kind.size()));
+      std::error_code ignored;
+      if (owner != 0 && owner != ::getpid() && processIsGone(owner) && fs::remove(it->path(), ignored)) ++removed;
+    }
+  }
+  return removed;
+}
+
+AtomicOutputFile::AtomicOutputFile(std::filesystem::path target) : target_(std::move(target)) {
+  requireReplaceableTarget(target_);
+  removeStaleScratchFiles(target_);
+  temporary_ = siblingScratchPath(target_, "tmp");
+  // Registered before it exists: a signal between fopen and registration would otherwise leak it.
+  cleanupSlot_ = registerTemporary(temporary_);
+  file_ = std::fopen(temporary_.c_str(), "wbx");
+  if (file_ == nullptr) {
+    unregisterTemporary(cleanupSlot_);
     throwInputError(target_.string(), "", "cannot create output file: " + systemReason());
+  }
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
@@ -43,6 +111,7 @@ AtomicOutputFile::~AtomicOutputFile() {
     std::error_code ignored;
     std::filesystem::remove(temporary_, ignored);
   }
+  unregisterTemporary(cleanupSlot_);
 }
 
 void AtomicOutputFile::write(std::span<const std::byte> bytes) {
@@ -64,16 +133,27 @@ void AtomicOutputFile::closeHandle() {
   }
 }
 
-void AtomicOutputFile::commit() {
+void AtomicOutputFile::finish() {
+  if (finished_) return;
   if (file_ != nullptr) {
     if (std::fflush(file_) != 0 || ::fsync(::fileno(file_)) != 0)
       throwInputError(target_.string(), "", "flush failed: " + systemReason());
     closeHandle();
   }
+  finished_ = true;
+}
+
+void AtomicOutputFile::commit() {
+  if (committed_) return;
+  finish();
+  // Again at the last moment: something may have appeared at the target while we wrote.
+  requireReplaceableTarget(target_);
   std::error_code error;
   std::filesystem::rename(temporary_, target_, error);
   if (error) throwInputError(target_.string(), "", "cannot rename output into place: " + error.message());
   committed_ = true;
+  unregisterTemporary(cleanupSlot_);
+  cleanupSlot_ = -1;
 }
 
 std::string readWholeFile(const std::filesystem::path& path) {

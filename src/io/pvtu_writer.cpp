@@ -4,28 +4,47 @@
 
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
+#include "vrf/core/output_plan.h"
 #include "vrf/mesh/submesh.h"
 
 namespace vrf::io {
+namespace {
+
+std::filesystem::path piecePath(const std::filesystem::path& pvtu, std::size_t index) {
+  std::filesystem::path piece = pvtu;
+  piece.replace_filename(pvtu.stem().string() + "_" + std::to_string(index) + ".vtu");
+  return piece;
+}
+
+}  // namespace
 
 std::vector<std::filesystem::path> writePvtu(const mesh::HexMesh& mesh, const std::filesystem::path& path,
                                              const PvtuWriteOptions& options) {
+  OutputPlan plan;
+  return writePvtu(mesh, path, options, plan);
+}
+
+std::vector<std::filesystem::path> writePvtu(const mesh::HexMesh& mesh, const std::filesystem::path& path,
+                                             const PvtuWriteOptions& options, OutputPlan& plan) {
   const std::size_t cells = mesh.cellCount();
   if (options.pieces < 1 || static_cast<std::size_t>(options.pieces) > cells)
     throwInputError(path.string(), "--pieces",
                     "must be between 1 and the number of cells (" + std::to_string(cells) + "), got " +
                         std::to_string(options.pieces));
   const auto pieces = static_cast<std::size_t>(options.pieces);
+  // Every path checked before the first byte is written.
+  const std::size_t pvtuIndex = plan.addOutput(path, "output");
+  std::vector<std::size_t> pieceIndices;
+  for (std::size_t i = 0; i < pieces; ++i) pieceIndices.push_back(plan.addOutput(piecePath(path, i), "piece"));
   std::vector<std::filesystem::path> written;
   std::string pieceList;
   for (std::size_t i = 0; i < pieces; ++i) {
     mesh::HexMesh piece = mesh::extractCells(mesh, cells * i / pieces, cells * (i + 1) / pieces);
     if (!options.globalIds) piece.globalNodeIds.clear();
-    std::filesystem::path piecePath = path;
-    piecePath.replace_filename(path.stem().string() + "_" + std::to_string(i) + ".vtu");
-    writeVtu(piece, piecePath, options.vtu);
-    pieceList += "    <Piece Source=\"" + piecePath.filename().string() + "\"/>\n";
-    written.push_back(piecePath);
+    const std::filesystem::path& target = plan.outputPath(pieceIndices[i]);
+    writeVtu(piece, plan.open(pieceIndices[i]), options.vtu);
+    pieceList += "    <Piece Source=\"" + target.filename().string() + "\"/>\n";
+    written.push_back(target);
   }
   std::string arrays;
   for (const mesh::DataArray& a : mesh.pointData.arrays())
@@ -45,9 +64,8 @@ std::vector<std::filesystem::path> writePvtu(const mesh::HexMesh& mesh, const st
       pieceList +
       "  </PUnstructuredGrid>\n"
       "</VTKFile>\n";
-  AtomicOutputFile file(path);
-  file.write(xml);
-  file.commit();
+  plan.open(pvtuIndex).write(xml);
+  plan.commit();  // the pieces first, the .pvtu naming them last
   return written;
 }
 

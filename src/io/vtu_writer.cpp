@@ -13,6 +13,7 @@
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
+#include "vrf/core/signal_cleanup.h"
 #include "vrf/mesh/vtk_cell_type.h"
 
 namespace vrf::io {
@@ -33,13 +34,18 @@ class Spool {
  public:
   explicit Spool(const std::filesystem::path& target) : target_(target) {
     path_ = siblingScratchPath(target, "spool");
-    file_ = std::fopen(path_.c_str(), "w+b");
-    if (file_ == nullptr) fail("cannot create output file");
+    cleanupSlot_ = registerTemporary(path_);  // SIGINT/SIGTERM remove it too
+    file_ = std::fopen(path_.c_str(), "w+bx");
+    if (file_ == nullptr) {
+      unregisterTemporary(cleanupSlot_);
+      fail("cannot create output file");
+    }
   }
   ~Spool() {
     if (file_ != nullptr) std::fclose(file_);
     std::error_code ignored;
     std::filesystem::remove(path_, ignored);
+    unregisterTemporary(cleanupSlot_);
   }
   Spool(const Spool&) = delete;
   Spool& operator=(const Spool&) = delete;
@@ -80,6 +86,7 @@ class Spool {
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
   std::uint64_t position_ = 0;
+  int cleanupSlot_ = -1;
 };
 
 /// One array as the encoder sees it: a byte producer over tuples.
@@ -254,6 +261,14 @@ std::vector<EncodedArray> geometryArrays(const VtuGrid& grid) {
 }  // namespace
 
 void writeVtu(const VtuGrid& grid, const std::filesystem::path& path, const VtuWriteOptions& options) {
+  // The output first: it refuses a bad target and sweeps stale scratch files before any spooling.
+  AtomicOutputFile out(path);
+  writeVtu(grid, out, options);
+  out.commit();
+}
+
+void writeVtu(const VtuGrid& grid, AtomicOutputFile& out, const VtuWriteOptions& options) {
+  const std::filesystem::path& path = out.targetPath();
   checkGrid(grid, path);
   if (options.compress && (options.compressionLevel < 1 || options.compressionLevel > 9))
     throwInputError(path.string(), "", "zlib compression level must be 1..9");
@@ -263,11 +278,9 @@ void writeVtu(const VtuGrid& grid, const std::filesystem::path& path, const VtuW
   Spool spool(path);
   for (EncodedArray& a : arrays) encodeArray(a, spool, options, path);
 
-  AtomicOutputFile out(path);
   out.write(xmlHeader(grid, arrays, options.compress));
   spool.copyTo(out);
   out.write("\n  </AppendedData>\n</VTKFile>\n");
-  out.commit();
 }
 
 VtuGrid describeMesh(const mesh::HexMesh& mesh) {
@@ -317,6 +330,10 @@ VtuGrid describeMesh(const mesh::HexMesh& mesh) {
 
 void writeVtu(const mesh::HexMesh& mesh, const std::filesystem::path& path, const VtuWriteOptions& options) {
   writeVtu(describeMesh(mesh), path, options);
+}
+
+void writeVtu(const mesh::HexMesh& mesh, AtomicOutputFile& out, const VtuWriteOptions& options) {
+  writeVtu(describeMesh(mesh), out, options);
 }
 
 }  // namespace vrf::io

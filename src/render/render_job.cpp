@@ -2,9 +2,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -22,6 +25,8 @@
 #include "vrf/parallel/binary_swap.h"
 #include "vrf/parallel/compositing.h"
 #include "vrf/core/atomic_file.h"
+#include "vrf/core/output_plan.h"
+#include "vrf/io/mesh_files.h"
 #include "vrf/core/process_memory.h"
 
 namespace vrf::render {
@@ -98,19 +103,102 @@ std::string cameraJson(const CameraDesc& c) {
       .dump();
 }
 
-void writeFrame(const image::Image& img, const fs::path& exr, const SceneDesc& scene, const CameraDesc& camera) {
-  if (exr.has_parent_path()) fs::create_directories(exr.parent_path());
+// Scenes up to this size go into the EXR header whole; a larger one (a huge transfer function)
+// would make the header dwarf a small image, so the header then holds its size and digest only.
+constexpr std::size_t kSceneHeaderBytes = 64 * 1024;
+
+/// FNV-1a, 64 bit: enough to tell two scene texts apart (not a security digest).
+std::string sceneDigest(std::string_view text) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (const char c : text) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 0x100000001b3ull;
+  }
+  char hex[24];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return std::string("fnv1a64:") + hex;
+}
+
+image::ExrAttributes frameAttributes(const SceneDesc& scene, const CameraDesc& camera) {
+  image::ExrAttributes attributes{{"vrf/version", VRF_VERSION_STRING},
+                                  {"vrf/scene_digest", sceneDigest(scene.sourceText)},
+                                  {"vrf/camera", cameraJson(camera)}};
+  if (scene.sourceText.size() <= kSceneHeaderBytes) {
+    attributes["vrf/scene"] = scene.sourceText;
+  } else {
+    attributes["vrf/scene_bytes"] = std::to_string(scene.sourceText.size());
+  }
+  return attributes;
+}
+
+/// The PNG preview beside an EXR frame.
+fs::path previewPath(const fs::path& exr) {
+  fs::path png = exr;
+  png.replace_extension(".png");
+  return png;
+}
+
+/// Every output of the run, planned before anything is loaded or rendered.
+struct RunOutputs {
+  OutputPlan plan;
+  std::vector<std::size_t> exr, png;  ///< Plan indices per frame (png empty without previews).
+  std::optional<std::size_t> timings;
+};
+
+/// The pre-flight: registers every input of the run (scene, mesh, .pvtu pieces, timesteps) and
+/// every output (each frame's EXR and PNG, the timings), refusing a bad output path now rather
+/// than after the render, and checks that every timestep file can be read.
+void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOptions& options, int frameCount) {
+  OutputPlan& plan = outputs.plan;
+  for (const fs::path& input : options.inputPaths) plan.addInput(input);
+  const auto addMesh = [&](const fs::path& path) {
+    for (const fs::path& file : io::meshFiles(path)) plan.addInput(file);
+  };
+  if (scene.input.generator.empty() && !scene.input.file.empty())
+    addMesh(resolveInputPath(options.sceneDirectory, scene.input.file));
+  for (const std::string& step : scene.input.timesteps) {
+    const fs::path path = resolveInputPath(options.sceneDirectory, step);
+    // Every timestep is checked before the first frame renders, so that a missing one does not
+    // stop a sequence half way.
+    std::error_code error;
+    if (!fs::exists(path, error)) throwInputError(path.string(), "input.timesteps", "the timestep file does not exist");
+    if (!fs::is_regular_file(path, error)) throwInputError(path.string(), "input.timesteps", "is not a regular file");
+    if (!std::ifstream(path, std::ios::binary)) throwInputError(path.string(), "input.timesteps", "cannot be read");
+    addMesh(path);
+  }
+
+  const fs::path output = scene.output;
+  std::string extension = output.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (extension == ".png")
+    throwInputError(output.string(), "output",
+                    "names a PNG, but a render writes an OpenEXR frame: give NAME.exr (the PNG preview is written "
+                    "beside it as NAME.png)");
+  for (int frame = 0; frame < frameCount; ++frame) {
+    const fs::path exr = framePath(output, frame, frameCount);
+    outputs.exr.push_back(plan.addOutput(exr, "output"));
+    if (scene.image.png) outputs.png.push_back(plan.addOutput(previewPath(exr), "PNG preview"));
+  }
+  if (!options.timingsPath.empty()) outputs.timings = plan.addOutput(options.timingsPath, "--timings");
+}
+
+/// Encodes frame `frame`'s EXR and PNG into their temporaries, then commits both together.
+void writeFrame(const image::Image& img, RunOutputs& outputs, int frame, const SceneDesc& scene,
+                const CameraDesc& camera) {
+  const auto index = static_cast<std::size_t>(frame);
+  const std::size_t exr = outputs.exr[index];
   image::ExrOptions options;
   options.rgbaType = scene.image.half ? image::ExrPixelType::Half : image::ExrPixelType::Float;
-  options.attributes = {{"vrf/version", VRF_VERSION_STRING}, {"vrf/scene", scene.sourceText}, {"vrf/camera", cameraJson(camera)}};
-  image::writeExr(img, exr, options);
+  options.attributes = frameAttributes(scene, camera);
+  outputs.plan.open(exr).write(image::encodeExr(img, outputs.plan.outputPath(exr).string(), options));
   if (scene.image.png) {
+    const std::size_t png = outputs.png[index];
     image::PreviewOptions preview;
     preview.exposure = static_cast<float>(scene.image.exposure);
-    fs::path png = exr;
-    png.replace_extension(".png");
-    image::writePngPreview(img, png, preview);
+    outputs.plan.open(png).write(
+        image::encodePng(image::encodePreview(img, preview), outputs.plan.outputPath(png).string()));
   }
+  outputs.plan.commit();
 }
 
 }  // namespace
@@ -211,7 +299,7 @@ double perCoreRate(std::uint64_t count, const RenderReport& report) {
   return coreSeconds > 0 ? static_cast<double>(count) / coreSeconds : 0.0;
 }
 
-void writeTimings(const RenderReport& report, int frames, const fs::path& path) {
+void writeTimings(const RenderReport& report, int frames, OutputPlan& plan, std::size_t index) {
   const PhaseTimes& t = report.times;
   std::vector<std::uint64_t> sent(report.loadBytesSent.size());
   for (std::size_t r = 0; r < sent.size(); ++r) sent[r] = report.loadBytesSent[r] + report.compositeBytesSent[r];
@@ -231,10 +319,8 @@ void writeTimings(const RenderReport& report, int frames, const fs::path& path) 
       {"samples", report.totals.samples},
       {"intervals_per_second_per_core", perCoreRate(report.totals.traversal.intervals, report)},
       {"samples_per_second_per_core", perCoreRate(report.totals.samples, report)}};
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  AtomicOutputFile file(path);
-  file.write(json.dump(2) + "\n");
-  file.commit();
+  plan.open(index).write(json.dump(2) + "\n");
+  plan.commit();
 }
 
 }  // namespace
@@ -252,6 +338,9 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   const int orbitFrames = std::max(1, scene.frames.orbitFrames);
   const int timestepFrames = 1 + static_cast<int>(scene.input.timesteps.size());
   const int frameCount = std::max(orbitFrames, timestepFrames);
+  RunOutputs outputs;
+  planOutputs(outputs, scene, options, frameCount);
+  int framesWritten = 0;
 
   FrameData data;
   std::unique_ptr<accel::CellTraversal> traversal;
@@ -260,6 +349,8 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   std::optional<CameraDesc> baseCamera;
   std::uint64_t compositeBytes = 0, loadBytes = 0;
 
+  // A failure after the first frame keeps the frames already written (each is complete) and says so.
+  try {
   for (int frame = 0; frame < frameCount; ++frame) {
     const bool newData = frame == 0 || timestepFrames > 1;
     if (newData) {
@@ -350,11 +441,17 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
 
     if (writer) {
       start = Clock::now();
-      const fs::path exr = framePath(scene.output, frame, frameCount);
-      writeFrame(img, exr, scene, cameraDesc);
-      report.exrFiles.push_back(exr);
+      writeFrame(img, outputs, frame, scene, cameraDesc);
+      report.exrFiles.push_back(outputs.plan.outputPath(outputs.exr[static_cast<std::size_t>(frame)]));
+      ++framesWritten;
       report.times.write += secondsSince(start);
     }
+  }
+  } catch (const InputError& error) {
+    if (framesWritten == 0) throw;
+    throw InputError(std::string(error.what()) + " (" + std::to_string(framesWritten) + " of " +
+                     std::to_string(frameCount) + " frames were written before the failure, up to " +
+                     report.exrFiles.back().string() + ")");
   }
   report.times.total = secondsSince(jobStart);
 
@@ -381,7 +478,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
     comm->allreduce(report.compositeBytesSent, parallel::ReduceOp::Sum);
   }
 
-  if (writer && !options.timingsPath.empty()) writeTimings(report, frameCount, options.timingsPath);
+  if (writer && outputs.timings) writeTimings(report, frameCount, outputs.plan, *outputs.timings);
   if (writer && !options.quiet) {
     const PhaseTimes& t = report.times;
     const std::string ranksText = comm ? std::to_string(report.ranks) + " rank(s) x " : "";

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "support/run_command.h"
 #include "vrf/core/error.h"
@@ -15,12 +19,6 @@ namespace vrf::render {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::size_t filesIn(const fs::path& dir) {
-  std::size_t n = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
-  return n;
-}
 
 TEST(RenderJob, WritesExrWithAttributesAndExtraChannelsAndAPngAtomically) {
   const fs::path dir = test::makeTempDirectory("job");
@@ -43,9 +41,93 @@ TEST(RenderJob, WritesExrWithAttributesAndExtraChannelsAndAPngAtomically) {
   const int a = img.channel("A"), r = img.channel("R");
   EXPECT_GT(img.at(12, 8, a), 0.5f);
   EXPECT_LE(img.at(12, 8, r), img.at(12, 8, a) * 1.0001f);
+  // The PNG is the preview of this very frame: every pixel is the sRGB encoding (IEC 61966-2-1,
+  // written out here) of the EXR's colour at exposure 0, to within one 8-bit code.
   const image::Image png = image::readPng(dir / "frame.png");
-  EXPECT_EQ(png.width(), 24);
-  EXPECT_EQ(filesIn(dir), 2u);  // no temporary files left behind
+  ASSERT_EQ(png.width(), 24);
+  ASSERT_EQ(png.height(), 16);
+  const auto srgb = [](double v) {
+    v = std::clamp(v, 0.0, 1.0);
+    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+  };
+  double largestCodeError = 0.0, brightest = 0.0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 24; ++x)
+      for (const char* name : {"R", "G", "B"}) {
+        const double expected = srgb(img.at(x, y, img.channel(name)));
+        const double stored = png.at(x, y, png.channel(name));
+        largestCodeError = std::max(largestCodeError, std::abs(expected - stored) * 255.0);
+        brightest = std::max(brightest, stored);
+      }
+  EXPECT_LE(largestCodeError, 0.51);
+  EXPECT_GT(brightest, 0.1);  // not a blank image
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"frame.exr", "frame.png"}));  // no temporary files left behind
+  fs::remove_all(dir);
+}
+
+TEST(RenderJob, AHugeSceneTextIsDigestedNotCopiedIntoTheHeader) {
+  const fs::path dir = test::makeTempDirectory("bigscene");
+  SceneDesc scene = parseScene(R"({"input": {"generator": "abc", "resolution": [4, 4, 4]},
+                                   "image": {"width": 8, "height": 8, "png": false}})",
+                               "test", {std::string("output=\"") + (dir / "f.exr").string() + "\""});
+  // As a 5 M-entry transfer function makes it: a scene text of 4 MB.
+  scene.sourceText = std::string(4'000'000, ' ');
+  RenderJobOptions options;
+  options.quiet = true;
+  runRenderJob(scene, options);
+  image::ExrAttributes attributes;
+  image::readExr(dir / "f.exr", &attributes);
+  EXPECT_EQ(attributes.count("vrf/scene"), 0u);
+  EXPECT_EQ(attributes.at("vrf/scene_bytes"), "4000000");
+  EXPECT_EQ(attributes.at("vrf/scene_digest").rfind("fnv1a64:", 0), 0u);
+  EXPECT_LT(fs::file_size(dir / "f.exr"), 64u * 1024u);  // 8 x 8 RGBA float is 1 KiB of pixels
+  fs::remove_all(dir);
+}
+
+TEST(RenderJob, AFailureAfterTheFirstFrameKeepsItAndSaysSo) {
+  const fs::path dir = test::makeTempDirectory("laterfail");
+  gen::GenerateOptions g;
+  g.flow = "linear";
+  g.resolution = std::array<int, 3>{4, 4, 4};
+  io::writeVtu(gen::generateMesh(g), dir / "t0.vtu");
+  g.resolution = std::array<int, 3>{5, 4, 4};
+  io::writeVtu(gen::generateMesh(g), dir / "t1.vtu");
+  SceneDesc scene = parseScene(R"({"input": {"file": "t0.vtu", "timesteps": ["t1.vtu"]},
+                                   "image": {"width": 12, "height": 12, "png": false}})",
+                               "test", {std::string("output=\"") + (dir / "s.exr").string() + "\""});
+  RenderJobOptions options;
+  options.quiet = true;
+  options.sceneDirectory = dir;
+  try {
+    runRenderJob(scene, options);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(1 of 2 frames were written before the failure, up to "), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(image::readExr(dir / "s_0000.exr").width(), 12);
+  EXPECT_FALSE(fs::exists(dir / "s_0001.exr"));
+  fs::remove_all(dir);
+}
+
+TEST(RenderJob, APlannedOutputIsRefusedBeforeTheRender) {
+  const fs::path dir = test::makeTempDirectory("refuse");
+  gen::GenerateOptions g;
+  g.flow = "linear";
+  g.resolution = std::array<int, 3>{4, 4, 4};
+  io::writeVtu(gen::generateMesh(g), dir / "m.vtu");
+  fs::create_directory(dir / "o_0001.png");
+  SceneDesc scene = parseScene(R"({"input": {"file": "m.vtu"}, "image": {"width": 8, "height": 8},
+                                   "frames": {"orbit": 2}})",
+                               "test", {std::string("output=\"") + (dir / "o.exr").string() + "\""});
+  RenderJobOptions options;
+  options.quiet = true;
+  options.sceneDirectory = dir;
+  EXPECT_THROW(runRenderJob(scene, options), InputError);
+  EXPECT_FALSE(fs::exists(dir / "o_0000.exr"));  // the second frame's bad path stops the run before the first
   fs::remove_all(dir);
 }
 

@@ -9,6 +9,10 @@
 #include "vrf/io/vtu_writer.h"
 #include "vrf/mesh/hex_mesh.h"
 
+namespace vrf {
+class OutputPlan;
+}  // namespace vrf
+
 namespace vrf::io {
 
 struct PvtuWriteOptions {
@@ -17,9 +21,16 @@ struct PvtuWriteOptions {
   VtuWriteOptions vtu;     ///< Encoding of the piece files.
 };
 
-/// Writes pieces "<stem>_<i>.vtu" beside `path`, then the .pvtu naming them (each atomically).
-/// Returns the piece paths. InputError on a bad piece count or an I/O failure.
+/// Writes pieces "<stem>_<i>.vtu" beside `path`, then the .pvtu naming them, all or nothing: every
+/// file goes to a temporary first and they are renamed into place together, so a failure (a full
+/// disk) leaves no piece behind and the previous files as they were. Returns the piece paths.
+/// InputError on a bad piece count, a bad output path or an I/O failure.
 std::vector<std::filesystem::path> writePvtu(const mesh::HexMesh& mesh, const std::filesystem::path& path,
                                              const PvtuWriteOptions& options = {});
+
+/// The same, with the outputs added to `plan` (which knows the run's inputs: no piece may
+/// overwrite one) and committed through it.
+std::vector<std::filesystem::path> writePvtu(const mesh::HexMesh& mesh, const std::filesystem::path& path,
+                                             const PvtuWriteOptions& options, OutputPlan& plan);
 
 }  // namespace vrf::io

@@ -18,6 +18,10 @@
 #include "vrf/core/scalar_type.h"
 #include "vrf/mesh/hex_mesh.h"
 
+namespace vrf {
+class AtomicOutputFile;
+}  // namespace vrf
+
 namespace vrf::io {
 
 /// One array to write: `tuples` tuples of `components` values of type `type`.
@@ -54,6 +58,10 @@ struct VtuWriteOptions {
 /// Writes `grid` to `path` atomically. Throws InputError naming the path on I/O failure.
 void writeVtu(const VtuGrid& grid, const std::filesystem::path& path, const VtuWriteOptions& options = {});
 
+/// Writes `grid` into `out`'s temporary (the spool of encoded arrays lives beside its target)
+/// without committing: the caller commits, possibly together with other outputs (output_plan.h).
+void writeVtu(const VtuGrid& grid, AtomicOutputFile& out, const VtuWriteOptions& options = {});
+
 /// Describes a HexMesh as a VtuGrid (float32 points; float32 arrays, Float64 for arrays whose
 /// sourceType is Float64; GlobalNodeIds as an Int64 point array if present).
 /// The returned callbacks reference `mesh`, which must outlive the grid.
@@ -61,5 +69,6 @@ VtuGrid describeMesh(const mesh::HexMesh& mesh);
 
 /// Writes a mesh: lossless for everything a HexMesh holds.
 void writeVtu(const mesh::HexMesh& mesh, const std::filesystem::path& path, const VtuWriteOptions& options = {});
+void writeVtu(const mesh::HexMesh& mesh, AtomicOutputFile& out, const VtuWriteOptions& options = {});
 
 }  // namespace vrf::io

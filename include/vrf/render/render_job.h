@@ -20,6 +20,9 @@ struct RenderJobOptions {
   bool quiet = false;                          ///< No progress and no summary on stderr.
   mesh::ValidationPolicy validation = mesh::ValidationPolicy::Error;
   std::filesystem::path timingsPath;           ///< Non-empty: write the timings as JSON here (rank 0).
+  /// Files the run reads besides the scene's input and timesteps (the scene file): no output may
+  /// resolve to one of them.
+  std::vector<std::filesystem::path> inputPaths;
 };
 
 /// Wall time of each phase, in seconds, summed over frames where a phase repeats. In a

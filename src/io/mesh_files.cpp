@@ -1,0 +1,23 @@
+#include "vrf/io/mesh_files.h"
+
+#include "vrf/core/atomic_file.h"
+#include "vrf/core/error.h"
+#include "vrf/io/mesh_reader.h"
+#include "vrf/io/pvtu_reader.h"
+
+namespace vrf::io {
+
+std::vector<std::filesystem::path> meshFiles(const std::filesystem::path& path) {
+  std::vector<std::filesystem::path> files{path};
+  std::error_code error;
+  if (!isPartitionedMeshPath(path) || !std::filesystem::is_regular_file(path, error)) return files;
+  try {
+    const std::vector<std::filesystem::path> pieces = parsePvtuPieceList(readWholeFile(path), path);
+    files.insert(files.end(), pieces.begin(), pieces.end());
+  } catch (const InputError&) {
+    // Reported by the reader, with its context, when the mesh is loaded.
+  }
+  return files;
+}
+
+}  // namespace vrf::io
