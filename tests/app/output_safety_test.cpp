@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "support/run_command.h"
+#include "vrf/core/atomic_file.h"
 
 namespace vrf {
 namespace {
@@ -29,10 +30,7 @@ using test::runVrf;
 // "R" of issue 13: a small, single-threaded render.
 const std::vector<std::string> kSmallRender{"--threads", "1", "--set", "image.width=32", "--set", "image.height=32", "--quiet"};
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+std::string readText(const fs::path& path) { return readWholeFile(path); }
 
 void writeText(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
@@ -70,7 +68,7 @@ class OutputSafety : public ::testing::Test {
 
 TEST_F(OutputSafety, RenderDeriveCompareAndTimingsNeverReplaceADeviceNode) {
   if (::geteuid() != 0) GTEST_SKIP() << "mknod of a character device needs root";
-  const fs::path node = dir_ / "null";
+  const fs::path node = dir_ / "null.vtu";  // .vtu: generate insists on the extension
   ASSERT_EQ(::mknod(node.c_str(), S_IFCHR | 0666, ::makedev(1, 3)), 0);  // the null device's numbers
   ASSERT_EQ(render(dir_ / "ok.exr").exitCode, 0);
   const std::vector<test::CommandResult> runs{
@@ -82,7 +80,7 @@ TEST_F(OutputSafety, RenderDeriveCompareAndTimingsNeverReplaceADeviceNode) {
       runVrf({"generate", "abc", "--resolution", "2,2,2", "-o", node.string()})};
   for (std::size_t i = 0; i < runs.size(); ++i) {
     EXPECT_EQ(runs[i].exitCode, 1) << i << ": " << runs[i].err;
-    EXPECT_NE(runs[i].err.find("null: output: is a character device, not a regular file"), std::string::npos)
+    EXPECT_NE(runs[i].err.find("null.vtu: output: is a character device, not a regular file"), std::string::npos)
         << i << ": " << runs[i].err;
     struct stat info {};
     ASSERT_EQ(::stat(node.c_str(), &info), 0);
