@@ -1,12 +1,49 @@
 #include "vrf/core/output_plan.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 
 #include "vrf/core/error.h"
 
 namespace vrf {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/// Exclusive advisory locks (flock) on the directories of a commit, taken in sorted order (no
+/// deadlock between two committing runs) and released on destruction. Two vrf runs committing
+/// outputs in one directory thus rename their sets one after the other, never interleaved: a
+/// frame's EXR and PNG always come from the same run. Nothing is created, so nothing is left.
+class DirectoryLocks {
+ public:
+  explicit DirectoryLocks(std::vector<fs::path> directories) {
+    std::sort(directories.begin(), directories.end());
+    directories.erase(std::unique(directories.begin(), directories.end()), directories.end());
+    for (const fs::path& directory : directories) {
+      const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+      if (fd < 0) continue;  // the rename reports a missing directory
+      while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+      }
+      descriptors_.push_back(fd);
+    }
+  }
+  ~DirectoryLocks() {
+    for (const int fd : descriptors_) ::close(fd);  // closing releases the lock
+  }
+  DirectoryLocks(const DirectoryLocks&) = delete;
+  DirectoryLocks& operator=(const DirectoryLocks&) = delete;
+
+ private:
+  std::vector<int> descriptors_;
+};
+
+}  // namespace
 
 OutputPlan::~OutputPlan() { discard(); }
 
@@ -76,6 +113,9 @@ void OutputPlan::commit() {
   for (Output& output : outputs_)
     if (output.file && !output.file->committed()) pending.push_back(output.file.get());
   for (AtomicOutputFile* file : pending) file->finish();
+  std::vector<fs::path> directories;
+  for (const AtomicOutputFile* file : pending) directories.push_back(identify(file->targetPath()).resolved.parent_path());
+  const DirectoryLocks locks(std::move(directories));
   for (AtomicOutputFile* file : pending) requireReplaceableTarget(file->targetPath());
   for (AtomicOutputFile* file : pending) file->commit();
 }

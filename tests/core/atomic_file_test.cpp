@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
@@ -11,10 +12,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "support/run_command.h"
@@ -263,6 +266,28 @@ TEST(OutputPlan, CommitsOnlyTheOpenedOutputs) {
   plan.commit();
   EXPECT_EQ(readWholeFile(dir / "deep" / "f_0000.exr"), "frame 0");
   EXPECT_EQ(namesIn(dir / "deep"), std::vector<std::string>{"f_0000.exr"});
+  fs::remove_all(dir);
+}
+
+TEST(OutputPlan, CommitWaitsForAnotherRunsCommitInTheSameDirectory) {
+  const fs::path dir = test::makeTempDirectory("plan_lock");
+  // Another run committing into `dir` holds the directory's lock, as OutputPlan::commit does.
+  const int other = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(other, 0);
+  ASSERT_EQ(::flock(other, LOCK_EX), 0);
+  OutputPlan plan;
+  const std::size_t exr = plan.addOutput(dir / "f.exr", "output");
+  const std::size_t png = plan.addOutput(dir / "f.png", "PNG preview");
+  plan.open(exr).write("exr");
+  plan.open(png).write("png");
+  std::thread committer([&] { plan.commit(); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const bool renamedWhileLocked = fs::exists(dir / "f.exr") || fs::exists(dir / "f.png");
+  ::close(other);  // releases the lock
+  committer.join();
+  EXPECT_FALSE(renamedWhileLocked);
+  EXPECT_EQ(readWholeFile(dir / "f.exr"), "exr");
+  EXPECT_EQ(readWholeFile(dir / "f.png"), "png");
   fs::remove_all(dir);
 }
 

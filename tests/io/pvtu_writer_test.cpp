@@ -4,10 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+
 #include <filesystem>
+#include <fstream>
+#include <random>
 #include <set>
 
 #include "support/run_command.h"
+#include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/gen/generator.h"
 #include "vrf/io/mesh_reader.h"
@@ -70,6 +76,53 @@ TEST(PvtuWriter, RejectsMorePiecesThanCells) {
   io::PvtuWriteOptions options;
   options.pieces = static_cast<int>(whole.cellCount()) + 1;
   EXPECT_THROW(io::writePvtu(whole, "/tmp/never.pvtu", options), InputError);
+}
+
+TEST(PvtuWriter, AFullDiskLeavesNoPieceAndThePreviousFilesIntact) {
+  // Piece 1 carries 1 MiB of random cell data that piece 0 lacks, so a file-size limit between
+  // the two piece sizes lets piece 0 be written and makes piece 1 fail, like a disk filling up.
+  gen::GenerateOptions g;
+  g.flow = "abc";
+  g.resolution = std::array<int, 3>{32, 32, 32};
+  mesh::HexMesh whole = gen::generateMesh(g);
+  const std::size_t cells = whole.cellCount(), components = 16;
+  mesh::DataArray noise{"noise", static_cast<int>(components), std::vector<float>(cells * components, 0.0f)};
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+  for (std::size_t i = cells / 2 * components; i < noise.values.size(); ++i) noise.values[i] = uniform(random);
+  whole.cellData.add(noise);
+
+  const fs::path dir = test::makeTempDirectory("pvtu_full");
+  fs::create_directory(dir / "reference");
+  io::PvtuWriteOptions options;
+  options.pieces = 2;
+  io::writePvtu(whole, dir / "reference" / "p.pvtu", options);
+  const auto small = fs::file_size(dir / "reference" / "p_0.vtu"), large = fs::file_size(dir / "reference" / "p_1.vtu");
+  ASSERT_GT(large, small + 500'000);
+
+  fs::create_directory(dir / "run");
+  for (const char* name : {"p.pvtu", "p_0.vtu"}) std::ofstream(dir / "run" / name) << "previous " << name;
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto savedHandler = ::signal(SIGXFSZ, SIG_IGN);
+  rlimit limit = saved;
+  limit.rlim_cur = (small + large) / 2;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+  bool failed = false;
+  try {
+    io::writePvtu(whole, dir / "run" / "p.pvtu", options);
+  } catch (const InputError&) {
+    failed = true;
+  }
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  ::signal(SIGXFSZ, savedHandler);
+  EXPECT_TRUE(failed);
+  EXPECT_EQ(readWholeFile(dir / "run" / "p.pvtu"), "previous p.pvtu");
+  EXPECT_EQ(readWholeFile(dir / "run" / "p_0.vtu"), "previous p_0.vtu");
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir / "run")) names.insert(entry.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"p.pvtu", "p_0.vtu"}));  // no p_1.vtu, no temporaries
+  fs::remove_all(dir);
 }
 
 }  // namespace

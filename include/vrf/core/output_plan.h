@@ -37,7 +37,8 @@ class OutputPlan {
 
   /// Every opened, uncommitted output: finish (flush, fsync, close) all, check each target
   /// again, then rename them in order. Outputs never opened are left alone, so a frame sequence
-  /// commits frame by frame.
+  /// commits frame by frame. The renames run under an exclusive flock() of each target's
+  /// directory, so two runs committing into one directory never interleave their sets.
   void commit();
 
   /// Drops the temporaries of opened, uncommitted outputs (the destructor does this too).
