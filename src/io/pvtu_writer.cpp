@@ -32,10 +32,11 @@ std::vector<std::filesystem::path> writePvtu(const mesh::HexMesh& mesh, const st
                     "must be between 1 and the number of cells (" + std::to_string(cells) + "), got " +
                         std::to_string(options.pieces));
   const auto pieces = static_cast<std::size_t>(options.pieces);
-  // Every path checked before the first byte is written.
-  const std::size_t pvtuIndex = plan.addOutput(path, "output");
+  // Every path checked before the first byte is written; the plan commits in this order, so the
+  // .pvtu, added last, appears only after every piece it names.
   std::vector<std::size_t> pieceIndices;
   for (std::size_t i = 0; i < pieces; ++i) pieceIndices.push_back(plan.addOutput(piecePath(path, i), "piece"));
+  const std::size_t pvtuIndex = plan.addOutput(path, "output");
   std::vector<std::filesystem::path> written;
   std::string pieceList;
   for (std::size_t i = 0; i < pieces; ++i) {
@@ -65,7 +66,7 @@ std::vector<std::filesystem::path> writePvtu(const mesh::HexMesh& mesh, const st
       "  </PUnstructuredGrid>\n"
       "</VTKFile>\n";
   plan.open(pvtuIndex).write(xml);
-  plan.commit();  // the pieces first, the .pvtu naming them last
+  plan.commit();
   return written;
 }
 
