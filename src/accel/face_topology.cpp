@@ -4,6 +4,8 @@
 #include <array>
 #include <atomic>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "vrf/accel/hex_intersect.h"
 #include "vrf/core/error.h"
@@ -49,29 +51,40 @@ FaceTopology::FaceTopology(const mesh::HexMesh& mesh) {
   std::atomic<std::size_t> interior{0};
   parallelForChunks(mesh.points.size(), 1u << 12, [&](std::size_t begin, std::size_t end) {
     std::size_t localInterior = 0;
+    // Within a bucket, faces are sorted by (sorted nodes, face index): equal faces become runs,
+    // so matching is O(k log k) however many faces share the lowest node (a hex repeated 32,000
+    // times made the pairwise comparison quadratic). On a conforming mesh every run has one or
+    // two faces, and pairing the two is what pairwise comparison did: the same neighbours.
+    std::vector<std::pair<std::array<mesh::NodeId, 4>, std::uint64_t>> keyed;
     for (std::size_t n = begin; n < end; ++n) {
       const std::uint64_t b0 = bucketStart[n];
       const std::uint64_t b1 = bucketStart[n + 1];
+      if (b1 - b0 < 2) continue;
+      keyed.clear();
       for (std::uint64_t i = b0; i < b1; ++i) {
-        const std::uint64_t fi = bucketed[i];
-        const auto key = sortedFaceNodes(mesh.cells[fi / 6], static_cast<unsigned>(fi % 6));
-        for (std::uint64_t j = i + 1; j < b1; ++j) {
-          const std::uint64_t fj = bucketed[j];
-          if (sortedFaceNodes(mesh.cells[fj / 6], static_cast<unsigned>(fj % 6)) != key) continue;
-          if (neighbourCell_[fi] != kNoCell || neighbourCell_[fj] != kNoCell) {
-            // A third face with the same nodes: remember the smallest offender for the message.
-            std::uint64_t seen = firstOverShared.load();
-            const std::uint64_t offender = std::max(fi, fj);
-            while (offender < seen && !firstOverShared.compare_exchange_weak(seen, offender)) {
-            }
-            continue;
-          }
+        const std::uint64_t f = bucketed[i];
+        keyed.emplace_back(sortedFaceNodes(mesh.cells[f / 6], static_cast<unsigned>(f % 6)), f);
+      }
+      std::sort(keyed.begin(), keyed.end());
+      for (std::size_t i = 0; i < keyed.size();) {
+        std::size_t j = i + 1;
+        while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
+        if (j - i == 2) {
+          const std::uint64_t fi = keyed[i].second, fj = keyed[i + 1].second;
           neighbourCell_[fi] = static_cast<mesh::CellId>(fj / 6);
           neighbourFace_[fi] = static_cast<std::uint8_t>(fj % 6);
           neighbourCell_[fj] = static_cast<mesh::CellId>(fi / 6);
           neighbourFace_[fj] = static_cast<std::uint8_t>(fi % 6);
           ++localInterior;
+        } else if (j - i > 2) {
+          // A third face with the same nodes: the smallest such offender (the run's third face in
+          // index order) is remembered for the message.
+          std::uint64_t seen = firstOverShared.load();
+          const std::uint64_t offender = keyed[i + 2].second;
+          while (offender < seen && !firstOverShared.compare_exchange_weak(seen, offender)) {
+          }
         }
+        i = j;
       }
     }
     interior += localInterior;

@@ -48,6 +48,18 @@ struct CompareOptions {
   bool json = false;
 };
 
+/// Thresholds are compared with `<` and `>`: a NaN would pass every comparison and an infinity
+/// make one meaningless, so only finite numbers are accepted.
+const CLI::Validator kFiniteNumber(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value))
+        return "must be a finite number, not '" + text + "'";
+      return {};
+    },
+    "FINITE");
+
 image::PixelRect parseCrop(const std::string& text) {
   image::PixelRect r;
   char tail = 0;
@@ -202,11 +214,15 @@ void registerCompareCommand(CLI::App& app) {
       "compare", "Compare two images (EXR, PNG, TIFF, PPM): RMSE, PSNR, SSIM, max difference; exit 3 past a threshold");
   cmd->add_option("a", options->a, "Image A (e.g. the vrf render)")->required();
   cmd->add_option("b", options->b, "Image B, the reference (e.g. a ParaView or VisIt screenshot)")->required();
-  cmd->add_option("--threshold-psnr", options->minPsnr, "Fail (exit 3) when PSNR is below this (dB)");
-  cmd->add_option("--max-rmse", options->maxRmse, "Fail (exit 3) when RMSE is above this")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--min-ssim", options->minSsim, "Fail (exit 3) when SSIM is below this");
+  cmd->add_option("--threshold-psnr", options->minPsnr, "Fail (exit 3) when PSNR is below this (dB)")
+      ->check(kFiniteNumber);
+  cmd->add_option("--max-rmse", options->maxRmse, "Fail (exit 3) when RMSE is above this")
+      ->check(kFiniteNumber)
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--min-ssim", options->minSsim, "Fail (exit 3) when SSIM is below this")->check(kFiniteNumber);
   cmd->add_option("--pixel-threshold", options->pixelThreshold,
                   "Count pixels whose largest channel difference exceeds this (default 1/255)")
+      ->check(kFiniteNumber)
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--alpha", options->alpha, "composite-black (default: colour over black, alpha dropped), premultiplied (colour and alpha), straight or ignore (stored RGB)")
       ->check(CLI::IsMember({"premultiplied", "straight", "ignore", "composite-black"}));
@@ -218,6 +234,7 @@ void registerCompareCommand(CLI::App& app) {
   cmd->add_option("--diff", options->diff, "Write a heat map PNG of the per-pixel largest difference");
   cmd->add_option("--diff-scale", options->diffScale,
                   "Difference shown as the top of the heat map ramp (default: the largest difference)")
+      ->check(kFiniteNumber)
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", options->json, "Print the metrics as JSON (psnr null = infinite)");
   cmd->callback([options] { runCompare(*options); });

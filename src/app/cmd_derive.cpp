@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "read_limit_options.h"
 #include "vrf/core/error.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/vtu_writer.h"
@@ -19,6 +20,7 @@ namespace vrf::app {
 namespace {
 
 struct DeriveCliOptions {
+  std::string invalid = "error";
   std::string input;
   std::string output;
   std::string method = "tensor";
@@ -102,7 +104,9 @@ orientation::DeriveOptions toPipelineOptions(const DeriveCliOptions& o) {
 
 void run(const DeriveCliOptions& o) {
   const orientation::DeriveOptions options = toPipelineOptions(o);
-  const io::LoadedMesh loaded = io::readMesh(o.input);
+  const io::LoadedMesh loaded =
+      io::readMesh(o.input, {o.invalid == "warn" ? mesh::ValidationPolicy::Warn : mesh::ValidationPolicy::Error});
+  for (const std::string& warning : loaded.warnings) std::fprintf(stderr, "vrf: %s\n", warning.c_str());
   const orientation::DeriveResult r = orientation::deriveMesh(loaded.mesh, options);
   io::writeVtu(r.mesh, o.output);
   std::printf("%s: %zu nodes, %zu cells (%llu removed); method %s; vrf_case iso %llu, 1: %llu, 2: %llu, 3: %llu\n",
@@ -139,6 +143,9 @@ void registerDeriveCommand(CLI::App& app) {
   cmd->add_option("--clip-plane", o->clipPlanes, "Keep cells with (centroid - o).n >= 0: ox,oy,oz,nx,ny,nz (repeatable)");
   cmd->add_option("--threshold", o->threshold, "Keep cells whose nodes all have NAME in [LO, HI]: NAME:LO:HI");
   cmd->add_option("--threshold-component", o->thresholdComponent, "Component tested by --threshold (-1 = magnitude)");
+  cmd->add_option("--invalid", o->invalid, "Invalid cells or NaN/Inf values: error (default) or warn")
+      ->check(CLI::IsMember({"error", "warn"}));
+  addReadLimitOptions(*cmd);
   cmd->callback([o] { run(*o); });
 }
 

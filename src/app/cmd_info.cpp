@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "read_limit_options.h"
+#include "vrf/io/read_limits.h"
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
 #include "vrf/io/mesh_reader.h"
@@ -172,13 +174,18 @@ void registerInfoCommand(CLI::App& app) {
   cmd->add_option("file", options->file, "Mesh file (.vtk, .vtu, .pvtu)")->required();
   cmd->add_flag("--json", options->json, "Print JSON (keys documented in README.md)");
   cmd->add_flag("--strict", options->strict, "Exit with status 1 if validation finds problems");
+  addReadLimitOptions(*cmd);
   cmd->callback([options] {
     io::LoadedMesh loaded = io::readMesh(options->file, {mesh::ValidationPolicy::Warn});
-    const nlohmann::json info = describe(loaded, options->file);
-    if (options->json)
+    nlohmann::json info = describe(loaded, options->file);
+    const std::uint64_t budget = io::defaultReadLimits().memoryBudgetBytes;
+    info["memory_budget_bytes"] = budget;
+    if (options->json) {
       std::cout << info.dump(2) << "\n";
-    else
+    } else {
       printText(info);
+      std::cout << "  memory budget: " << io::describeBytes(budget) << " (--max-memory)\n";
+    }
     std::cout.flush();
     if (options->strict && !loaded.validation.clean())
       throwInputError(options->file, "validation", loaded.validation.lines().front());

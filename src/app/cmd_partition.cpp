@@ -3,11 +3,14 @@
 // nodes on shared faces), for distributed reading by `mpirun ... vrf render`.
 #include <CLI/CLI.hpp>
 
+#include <limits>
+
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "commands.h"
+#include "read_limit_options.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/pvtu_writer.h"
 
@@ -40,7 +43,8 @@ void registerPartitionCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("partition", "Write a mesh as a partitioned .pvtu (one .vtu per piece)");
   cmd->add_option("input", options->input, "Mesh file (.vtk/.vtu/.pvtu)")->required();
   cmd->add_option("-o,--output", options->output, "Output .pvtu; pieces are written beside it as STEM_i.vtu")->required();
-  cmd->add_option("--pieces", options->pieces, "Number of pieces (contiguous ranges of cells)")->check(CLI::PositiveNumber);
+  cmd->add_option("--pieces", options->pieces, "Number of pieces (contiguous ranges of cells)")->check(CLI::Range(1, std::numeric_limits<int>::max()));
+  addReadLimitOptions(*cmd);
   cmd->add_flag("--no-global-ids", options->noGlobalIds, "Omit GlobalNodeIds (readers then merge nodes by coordinates)");
   cmd->add_flag("--no-compress", options->noCompress, "Write raw blocks instead of zlib-compressed ones");
   cmd->callback([options] { runPartition(*options); });

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "read_limit_options.h"
+#include "vrf/io/input_file.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/parallel/mpi_communicator.h"
@@ -34,7 +36,7 @@ void runRender(const RenderOptions& o) {
   std::string text, source;
   std::filesystem::path directory = ".";
   if (!o.scene.empty()) {
-    text = readWholeFile(o.scene);
+    text = io::readInputFile(o.scene);
     source = o.scene;
     directory = std::filesystem::path(o.scene).parent_path();
     if (directory.empty()) directory = ".";
@@ -107,6 +109,7 @@ void registerRenderCommand(CLI::App& app) {
       ->check(CLI::IsMember({"error", "warn"}));
   cmd->add_option("--timings", options->timings,
                   "Write the phase times, per-rank peak memory and bytes sent as JSON here (rank 0)");
+  addReadLimitOptions(*cmd);
   cmd->callback([options] { runRenderOnce(*options); });
 }
 

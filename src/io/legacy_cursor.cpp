@@ -320,6 +320,7 @@ std::vector<T> Cursor::readValues(const LegacyType& type, std::uint64_t count, s
   if (count == 0) return values;  // VTK reads nothing, not even the newline, for empty arrays.
   if (!binary_) {
     checkAsciiSize(count, what);
+    if (memory_) memory_->add(saturatingProduct(count, sizeof(T)), linePlace(tokenStart_), std::string(what));
     values.reserve(static_cast<std::size_t>(count));
     for (std::uint64_t i = 0; i < count; ++i) values.push_back(parseAsciiValue<T>(type, i, count, what));
     return values;
@@ -328,6 +329,7 @@ std::vector<T> Cursor::readValues(const LegacyType& type, std::uint64_t count, s
   if (type.bit) {
     const std::uint64_t bytes = count / 8 + (count % 8 != 0 ? 1 : 0);
     checkBinarySize(bytes, 1, what);
+    if (memory_) memory_->add(saturatingProduct(count, sizeof(T)), linePlace(tokenStart_), std::string(what));
     values.resize(static_cast<std::size_t>(count));
     const auto* p = reinterpret_cast<const unsigned char*>(bytes_.data() + pos_);
     for (std::size_t i = 0; i < values.size(); ++i)
@@ -336,6 +338,7 @@ std::vector<T> Cursor::readValues(const LegacyType& type, std::uint64_t count, s
     return values;
   }
   checkBinarySize(count, type.binarySize, what);
+  if (memory_) memory_->add(saturatingProduct(count, sizeof(T)), linePlace(tokenStart_), std::string(what));
   decodeBinary(type, count, values);
   pos_ += static_cast<std::size_t>(count) * type.binarySize;
   return values;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vrf/core/scalar_type.h"
+#include "vrf/io/read_limits.h"
 
 namespace vrf::io::legacy {
 
@@ -84,6 +85,10 @@ class Cursor {
   /// Throws InputError at "byte `pos`" (for errors inside binary data).
   [[noreturn]] void failAtByte(std::size_t pos, std::string_view what) const;
 
+  /// Charges every block readValues decodes to `memory` (after the cheap size checks, before
+  /// allocating); nullptr charges nothing. The estimate must outlive the cursor's reads.
+  void setMemoryEstimate(MemoryEstimate* memory) { memory_ = memory; }
+
   /// Byte offset where the last token started (for messages about it).
   std::size_t lastTokenStart() const { return tokenStart_; }
 
@@ -105,6 +110,7 @@ class Cursor {
   bool binary_ = false;
   std::size_t pos_ = 0;
   std::size_t tokenStart_ = 0;
+  MemoryEstimate* memory_ = nullptr;
 };
 
 }  // namespace vrf::io::legacy

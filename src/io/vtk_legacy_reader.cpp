@@ -1,6 +1,7 @@
 #include "vrf/io/vtk_legacy_reader.h"
 
 #include <array>
+#include <map>
 #include <limits>
 #include <optional>
 #include <span>
@@ -49,7 +50,12 @@ std::vector<float> expandSymmetricTensors(const std::vector<float>& six) {
 /// Parses the whole file into points, cells and arrays, then hands them to MeshBuilder.
 class LegacyParser {
  public:
-  LegacyParser(std::string_view bytes, const std::string& source) : cursor_(bytes, source), source_(source) {}
+  LegacyParser(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes)
+      : cursor_(bytes, source), source_(source), memory_(memoryBudgetBytes, source) {
+    // The file's bytes are held while it is parsed; the points are held twice while converted.
+    memory_.add(bytes.size(), "", "the file");
+    cursor_.setMemoryEstimate(&memory_);
+  }
 
   mesh::HexMesh parse(bool* isBinary) {
     readHeader();
@@ -291,6 +297,16 @@ class LegacyParser {
                      Section section, std::uint64_t tuples) {
     const std::string what = "array '" + name + "'";
     const std::uint64_t count = checkedProduct(tuples, static_cast<std::uint64_t>(components));
+    if (section != Section::None) {
+      // Checked before the values are read: a duplicate costs nothing to find.
+      const std::size_t place = cursor_.lastTokenStart();
+      std::map<std::string, std::size_t>& seen = section == Section::Point ? pointArrayPlaces_ : cellArrayPlaces_;
+      if (const auto earlier = seen.find(name); earlier != seen.end())
+        cursor_.failAtLine(place, std::string(sectionName(section)) + " array '" + name + "' is defined twice (" +
+                                      cursor_.linePlace(earlier->second) + " and " + cursor_.linePlace(place) +
+                                      "): rename one");
+      seen.emplace(name, place);
+    }
     if (section == Section::Point && name == "GlobalNodeIds" && components == 1 && !isFloating(type.type)) {
       globalNodeIds_ = cursor_.readValues<std::int64_t>(type, count, what);
       skipMetadata(components);
@@ -433,12 +449,17 @@ class LegacyParser {
   mesh::FieldSet pointData_;
   mesh::FieldSet cellData_;
   std::vector<std::int64_t> globalNodeIds_;
+  /// Where each array of a section was declared: a second array of one name is refused.
+  std::map<std::string, std::size_t> pointArrayPlaces_;
+  std::map<std::string, std::size_t> cellArrayPlaces_;
+  MemoryEstimate memory_;
 };
 
 }  // namespace
 
-mesh::HexMesh parseVtkLegacy(std::string_view bytes, const std::string& source, bool* isBinary) {
-  return LegacyParser(bytes, source).parse(isBinary);
+mesh::HexMesh parseVtkLegacy(std::string_view bytes, const std::string& source, bool* isBinary,
+                             std::uint64_t memoryBudgetBytes) {
+  return LegacyParser(bytes, source, memoryBudgetBytes).parse(isBinary);
 }
 
 }  // namespace vrf::io

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <optional>
 #include <pugixml.hpp>
 #include <span>
@@ -152,9 +153,12 @@ std::string countMismatch(std::uint64_t bytes, std::size_t elementSize, std::uin
 /// Reads one binary array (header, then data; zlib blocks when compressed) from `stream`.
 /// Every size from the header is checked against `expectedBytes` and the bytes left before
 /// anything is allocated.
-template <class Stream>
+/// `reserve` is called with the decoded size once the header is checked, before anything is
+/// allocated or inflated: it throws when the memory budget cannot afford it.
+template <class Stream, class Reserve>
 std::vector<std::uint8_t> readBinary(Stream& stream, const Encoding& encoding, std::uint64_t expectedBytes,
-                                     std::size_t elementSize, const Expected& expected, std::uint64_t components) {
+                                     std::size_t elementSize, const Expected& expected, std::uint64_t components,
+                                     const Reserve& reserve) {
   if (!encoding.compressed) {
     const std::uint64_t size = readHeaderWord(stream, encoding);
     if (size != expectedBytes) {
@@ -166,6 +170,7 @@ std::vector<std::uint8_t> readBinary(Stream& stream, const Encoding& encoding, s
     if (size > stream.maxRemainingBytes())
       throw DecodeError("declares " + std::to_string(size) + " bytes but only " +
                         std::to_string(stream.maxRemainingBytes()) + " remain (truncated data)");
+    reserve(size);
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
     stream.read(bytes);
     return bytes;
@@ -205,6 +210,7 @@ std::vector<std::uint8_t> readBinary(Stream& stream, const Encoding& encoding, s
     compressedTotal += size;
     compressedSizes[static_cast<std::size_t>(block)] = size;
   }
+  reserve(total);
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(total));
   std::vector<std::uint8_t> compressed;
   std::size_t position = 0;
@@ -336,9 +342,12 @@ SplitFile splitAppended(std::string_view bytes, const std::string& source) {
 
 class VtuParser {
  public:
-  VtuParser(std::string_view bytes, const std::string& source) : bytes_(bytes), source_(source) {}
+  VtuParser(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes)
+      : bytes_(bytes), source_(source), memory_(memoryBudgetBytes, source) {}
 
   mesh::HexMesh parse() {
+    // The file's bytes, and the copy of its XML part that pugixml parses in place.
+    memory_.add(saturatingProduct(bytes_.size(), 2), "", "the file");
     SplitFile split = splitAppended(bytes_, source_);
     xml_ = std::move(split.xml);
     appended_ = split.appended;
@@ -360,6 +369,10 @@ class VtuParser {
       pieces.push_back(readPiece(pieceNodes[i]));
     }
     if (pieces.size() == 1) return std::move(pieces.front());
+    // Merging copies what the pieces hold.
+    std::uint64_t held = 0;
+    for (const mesh::HexMesh& piece : pieces) held += piece.memoryBytes();
+    memory_.add(held, "UnstructuredGrid", "merging the pieces");
     return mergePieces(std::move(pieces), source_);
   }
 
@@ -435,8 +448,10 @@ class VtuParser {
     return *value;
   }
 
-  /// Decodes a DataArray of expected.tuples tuples, in any format.
-  RawArray readArray(pugi::xml_node node, const Expected& expected) const {
+  /// Decodes a DataArray of expected.tuples tuples, in any format. The decoded bytes plus
+  /// `heldBytesPerValue` per value (what the caller keeps: 4 for floats, 8 for int64) are
+  /// charged to the memory estimate before anything is allocated.
+  RawArray readArray(pugi::xml_node node, const Expected& expected, std::uint64_t heldBytesPerValue = 4) const {
     RawArray array;
     const pugi::xml_attribute typeAttribute = node.attribute("type");
     if (!typeAttribute) fail(node, "missing type");
@@ -454,17 +469,24 @@ class VtuParser {
     const std::uint64_t expectedValues = expected.tuples * array.components;
     const std::uint64_t expectedBytes = expectedValues * elementSize;
     const std::string_view format = node.attribute("format").value();
+    const auto reserve = [&](std::uint64_t decodedBytes) {
+      memory_.add(decodedBytes + saturatingProduct(decodedBytes / elementSize, heldBytesPerValue), placeOf(node),
+                  "this array");
+    };
     try {
       std::string storage;
       if (format == "ascii") {
-        array.bytes = parseAscii(textOf(node, storage), array.type, expectedValues);
+        // Each ascii value takes at least two characters: the text bounds what it can hold.
+        std::string_view text = textOf(node, storage);
+        reserve(std::min<std::uint64_t>(expectedValues, text.size() / 2 + 1) * elementSize);
+        array.bytes = parseAscii(text, array.type, expectedValues);
         if (array.count() != expectedValues)
           throw DecodeError(countMismatch(array.bytes.size(), elementSize, expectedBytes, expected, array.components));
         return array;
       }
       if (format == "binary") {
         detail::Base64Decoder stream(textOf(node, storage));
-        array.bytes = readBinary(stream, encoding_, expectedBytes, elementSize, expected, array.components);
+        array.bytes = readBinary(stream, encoding_, expectedBytes, elementSize, expected, array.components, reserve);
       } else if (format == "appended") {
         if (!appended_.present) fail(node, "format is appended but the file has no <AppendedData> section");
         const std::uint64_t offset = countAttribute(node, "offset");
@@ -474,10 +496,10 @@ class VtuParser {
         const std::string_view payload = appended_.payload.substr(static_cast<std::size_t>(offset));
         if (appended_.base64) {
           detail::Base64Decoder stream(payload);
-          array.bytes = readBinary(stream, encoding_, expectedBytes, elementSize, expected, array.components);
+          array.bytes = readBinary(stream, encoding_, expectedBytes, elementSize, expected, array.components, reserve);
         } else {
           RawStream stream(payload);
-          array.bytes = readBinary(stream, encoding_, expectedBytes, elementSize, expected, array.components);
+          array.bytes = readBinary(stream, encoding_, expectedBytes, elementSize, expected, array.components, reserve);
         }
       } else {
         fail(node, format.empty() ? "missing format"
@@ -511,7 +533,7 @@ class VtuParser {
   }
 
   std::vector<std::int64_t> readIntegers(pugi::xml_node node, const Expected& expected) const {
-    RawArray array = readArray(node, expected);
+    RawArray array = readArray(node, expected, sizeof(std::int64_t));
     if (array.components != 1) fail(node, "NumberOfComponents must be 1, not " + std::to_string(array.components));
     try {
       return toInt64(array);
@@ -551,7 +573,8 @@ class VtuParser {
     }
     const pugi::xml_node node = points.child("DataArray");
     if (!node) fail(points, "missing DataArray");
-    const RawArray array = readArray(node, {pointCount, "NumberOfPoints"});
+    // Held: the floats, then the Vec3f points built from them.
+    const RawArray array = readArray(node, {pointCount, "NumberOfPoints"}, 2 * sizeof(float));
     if (array.components != 3) fail(node, "NumberOfComponents must be 3, not " + std::to_string(array.components));
     const std::vector<float> values = toFloats(array);
     std::vector<Vec3f> result(static_cast<std::size_t>(pointCount));
@@ -600,9 +623,18 @@ class VtuParser {
 
   void readFields(pugi::xml_node data, const Expected& expected, bool pointData, mesh::MeshBuilder& builder) const {
     if (!data) return;
+    // Names are checked for every array before any is decoded: a duplicate costs nothing to find.
+    std::map<std::string, pugi::xml_node> seen;
     for (pugi::xml_node node : data.children("DataArray")) {
       const std::string name = node.attribute("Name").value();
       if (name.empty()) fail(node, "DataArray without a Name");
+      const auto [earlier, inserted] = seen.emplace(name, node);
+      if (!inserted)
+        fail(node, std::string(data.name()) + " holds a second array named \"" + name + "\" (the first is " +
+                       placeOf(earlier->second) + "): rename one");
+    }
+    for (pugi::xml_node node : data.children("DataArray")) {
+      const std::string name = node.attribute("Name").value();
       RawArray array = readArray(node, expected);
       if (pointData && name == "GlobalNodeIds" && !isFloating(array.type)) {
         if (array.components != 1) fail(node, "NumberOfComponents must be 1, not " + std::to_string(array.components));
@@ -630,10 +662,13 @@ class VtuParser {
   Encoding encoding_;
   bool multiPiece_ = false;
   std::size_t pieceIndex_ = 0;
+  mutable MemoryEstimate memory_;  ///< Charged by the const decoding helpers.
 };
 
 }  // namespace
 
-mesh::HexMesh parseVtu(std::string_view bytes, const std::string& source) { return VtuParser(bytes, source).parse(); }
+mesh::HexMesh parseVtu(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes) {
+  return VtuParser(bytes, source, memoryBudgetBytes).parse();
+}
 
 }  // namespace vrf::io

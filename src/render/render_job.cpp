@@ -1,4 +1,5 @@
 #include "vrf/render/render_job.h"
+#include "vrf/render/work_budget.h"
 
 #include <unistd.h>
 
@@ -299,6 +300,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
       if (comm) context = DistributedFieldContext{comm, data.domain->trustedNodes, data.domain->bounds, data.domain->defaultStep};
       field.emplace(prepareField(data.mesh, scene, data.source, context ? &*context : nullptr));
       RenderParameters parameters = resolveParameters(scene, *field);
+      checkWorkBudget(parameters, *field, scene.image.width, scene.image.height);
       // Ranks composite premultiplied colour; the background goes on once, on rank 0.
       if (comm) parameters.background = Vec3d::Zero();
       if (traversal) {

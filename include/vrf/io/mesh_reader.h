@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "vrf/io/read_limits.h"
 #include "vrf/mesh/hex_mesh.h"
 #include "vrf/mesh/mesh_validation.h"
 
@@ -12,6 +13,8 @@ namespace vrf::io {
 
 struct ReadOptions {
   mesh::ValidationPolicy validation = mesh::ValidationPolicy::Error;
+  /// Memory budget and piece confinement; by default the process-wide ones the command line set.
+  ReadLimits limits = defaultReadLimits();
 };
 
 /// A loaded mesh with what validation found.
@@ -26,10 +29,13 @@ struct LoadedMesh {
 bool isPartitionedMeshPath(const std::filesystem::path& path);
 
 /// Reads `path` (format chosen by extension), validates it and applies the policy.
-/// Throws InputError with "<file>: <place>: <what>" on any problem.
+/// Throws InputError with "<file>: <place>: <what>" on any problem, a path that is not a
+/// regular file (a FIFO would block forever) and a file that would pass the memory budget
+/// included.
 LoadedMesh readMesh(const std::filesystem::path& path, const ReadOptions& options = {});
 
 /// Reads without validation (for tools and tests that inspect broken meshes).
-mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string* format = nullptr);
+mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string* format = nullptr,
+                                  const ReadLimits& limits = defaultReadLimits());
 
 }  // namespace vrf::io

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vrf/io/read_limits.h"
 #include "vrf/mesh/hex_mesh.h"
 
 namespace vrf::io {
@@ -14,13 +15,16 @@ namespace vrf::io {
 /// The piece files a .pvtu names (<Piece Source="..."/>), resolved against its directory, in
 /// file order. `bytes` is the .pvtu text, `path` its location (for resolution and messages).
 /// Throws InputError for malformed XML, a type other than PUnstructuredGrid, a Piece without
-/// Source, or no pieces at all.
-std::vector<std::filesystem::path> parsePvtuPieceList(std::string_view bytes, const std::filesystem::path& path);
+/// Source, no pieces at all, a piece named twice (after lexical normalisation), or, unless
+/// `allowOutsidePieces`, a Source that is absolute or climbs out of the .pvtu's folder with "..".
+std::vector<std::filesystem::path> parsePvtuPieceList(std::string_view bytes, const std::filesystem::path& path,
+                                                      bool allowOutsidePieces = defaultReadLimits().allowOutsidePieces);
 
-/// Reads every piece (parseVtu) and merges them into one mesh with mergePieces. A piece file
-/// that cannot be read is an InputError naming the .pvtu and the piece; a malformed piece is
-/// reported under the piece's own path.
-mesh::HexMesh readPvtu(const std::filesystem::path& path);
+/// Reads every piece (parseVtu) and merges them into one mesh with mergePieces. Every error is
+/// one line naming the .pvtu and the piece: a piece file that cannot be read (or is not a
+/// regular file), and a malformed piece ("<pvtu>: piece 1: <piece>: <place>: <what>"). The
+/// pieces share `limits.memoryBudgetBytes`: each may spend what the earlier ones left.
+mesh::HexMesh readPvtu(const std::filesystem::path& path, const ReadLimits& limits = defaultReadLimits());
 
 /// Merges pieces (in order) into one mesh, as readPvtu does. Nodes of a piece that match a node
 /// of an earlier piece are merged: by "GlobalNodeIds" when every piece has them (the merged mesh

@@ -21,6 +21,7 @@
 #include <string>
 #include <string_view>
 
+#include "vrf/io/read_limits.h"
 #include "vrf/mesh/hex_mesh.h"
 
 namespace vrf::io {
@@ -28,7 +29,11 @@ namespace vrf::io {
 /// Parses the bytes of a legacy file. `source` names it in errors. Never allocates more than the
 /// input can justify (declared counts are checked against the bytes left before reserving: ASCII
 /// needs at least 2 bytes per value, BINARY exactly the element size).
-/// `isBinary`, when given, receives whether the file was BINARY.
-mesh::HexMesh parseVtkLegacy(std::string_view bytes, const std::string& source, bool* isBinary = nullptr);
+/// `isBinary`, when given, receives whether the file was BINARY. Every block is charged to a
+/// memory estimate (the file's bytes, then each block's decoded values) before it is decoded:
+/// InputError with the estimate once it passes `memoryBudgetBytes`. Two arrays of one name in
+/// POINT_DATA (or in CELL_DATA) are an InputError naming both lines.
+mesh::HexMesh parseVtkLegacy(std::string_view bytes, const std::string& source, bool* isBinary = nullptr,
+                             std::uint64_t memoryBudgetBytes = defaultReadLimits().memoryBudgetBytes);
 
 }  // namespace vrf::io

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "vrf/io/read_limits.h"
 #include "vrf/mesh/hex_mesh.h"
 
 namespace vrf::io {
@@ -19,6 +20,11 @@ namespace vrf::io {
 /// (pvtu_reader.h) does. Any defect throws InputError "<source>: <place>: <what>", where place
 /// names the element and its line (`DataArray "offsets" (line 12)`); sizes in the file are
 /// checked against the bytes present (and zlib's maximum ratio) before anything is allocated.
-mesh::HexMesh parseVtu(std::string_view bytes, const std::string& source);
+/// Then each array's decoded size is charged to a memory estimate (with the file's own bytes)
+/// before it is allocated or inflated: past `memoryBudgetBytes` the read stops with an
+/// InputError giving the estimate. Two arrays of one name in PointData (or CellData) are an
+/// InputError naming both.
+mesh::HexMesh parseVtu(std::string_view bytes, const std::string& source,
+                       std::uint64_t memoryBudgetBytes = defaultReadLimits().memoryBudgetBytes);
 
 }  // namespace vrf::io
