@@ -32,20 +32,42 @@ for t in "${asan_tests[@]}"; do
     "build/asan/tests/$t" --gtest_brief=1
 done
 
-# Fuzzing: each reader's target runs for FUZZ_SECONDS over a copy of the corpus.
+# Fuzzing: each target runs for FUZZ_SECONDS over a copy of its seeds. A copy that fails stops
+# the run (a silent `|| true` once fuzzed an empty corpus), and every target must execute at
+# least FUZZ_MIN_EXECUTIONS inputs: a target that starts and ends at once has tested nothing.
 cmake --preset fuzz >/dev/null
 fuzz_targets=()
 for f in tests/fuzz/*_fuzz.cpp; do fuzz_targets+=("$(basename "$f" .cpp)"); done
 cmake --build --preset fuzz -j "$(nproc)" --target "${fuzz_targets[@]}"
 seconds=${FUZZ_SECONDS:-60}
+min_executions=${FUZZ_MIN_EXECUTIONS:-1000}
+seeds=$(mktemp -d)
+trap 'rm -rf "$seeds"' EXIT
+# Image seeds: the reference EXRs, and one smallest PNG, TIFF and PPM written here.
+python3 tools/write_image_seeds.py "$seeds"
 for target in "${fuzz_targets[@]}"; do
   work=$(mktemp -d)
-  cp tests/corpus/* "$work"/ 2>/dev/null || true
-  find tests/data -type f \( -name '*.vtk' -o -name '*.vtu' \) -exec cp {} "$work"/ \; 2>/dev/null || true
-  echo "fuzz: $target for ${seconds}s"
+  case "$target" in
+    vtu_fuzz | vtk_legacy_fuzz | pvtu_fuzz)
+      # Files only: tests/corpus/vtu_pieces/ is a folder of pieces, copied file by file.
+      find tests/corpus tests/data -type f \( -name '*.vtk' -o -name '*.vtu' -o -name '*.pvtu' \) \
+        -exec cp {} "$work"/ \; ;;
+    exr_fuzz) cp tests/data/refs/*.exr "$work"/ ;;
+    png_fuzz) cp "$seeds"/*.png "$work"/ ;;
+    tiff_fuzz) cp "$seeds"/*.tif "$work"/ ;;
+    ppm_fuzz) cp "$seeds"/*.ppm "$work"/ ;;
+  esac
+  if [ -z "$(ls -A "$work")" ]; then echo "fuzz: $target has no seeds"; exit 1; fi
+  echo "fuzz: $target for ${seconds}s from $(ls "$work" | wc -l) seeds"
   "build/fuzz/tests/$target" -max_total_time="$seconds" -max_len=65536 -print_final_stats=1 "$work" \
     > "build/fuzz/$target.log" 2>&1 || { tail -50 "build/fuzz/$target.log"; echo "fuzz: $target FAILED"; exit 1; }
-  grep -E 'stat::number_of_executed_units' "build/fuzz/$target.log" || true
+  executions=$(sed -n 's/^stat::number_of_executed_units: *\([0-9]*\).*/\1/p' "build/fuzz/$target.log" | tail -1)
+  echo "fuzz: $target executed ${executions:-0} inputs"
+  if [ "${executions:-0}" -lt "$min_executions" ]; then
+    tail -20 "build/fuzz/$target.log"
+    echo "fuzz: $target executed ${executions:-0} inputs, fewer than $min_executions"
+    exit 1
+  fi
   rm -rf "$work"
 done
-echo "fuzz: all targets ran ${seconds}s without a crash"
+echo "fuzz: all targets ran ${seconds}s without a crash, each at least $min_executions inputs"

@@ -5,10 +5,25 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
 
 #include "commands.h"
 #include "vrf/core/error.h"
 #include "vrf/core/version_config.h"
+
+namespace {
+
+/// Every failure is reported as one line: "vrf: error: <file>: <place>: <what>" (exit 1) or
+/// "vrf: internal error: <what>" (exit 2). A newline inside a library's message would break
+/// scripts that read the first line, so it becomes a space.
+void printError(const char* kind, const std::string& message, const char* suffix = "") {
+  std::string line = message;
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::fprintf(stderr, "vrf: %s: %s%s\n", kind, line.c_str(), suffix);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"vrf " VRF_VERSION_STRING
@@ -31,16 +46,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "vrf: error: %s (see 'vrf --help')\n", e.what());
+    printError("error", e.what(), " (see 'vrf --help')");
     return 1;
   } catch (const vrf::InputError& e) {
-    std::fprintf(stderr, "vrf: error: %s\n", e.what());
+    printError("error", e.what());
     return 1;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "vrf: internal error: out of memory\n");
+    printError("internal error", "out of memory");
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vrf: internal error: %s\n", e.what());
+    printError("internal error", e.what());
     return 2;
   }
   return 0;

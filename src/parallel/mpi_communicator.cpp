@@ -174,8 +174,12 @@ void MpiCommunicator::allreduce(std::span<std::uint64_t> values, ReduceOp op) {
 }
 
 void MpiCommunicator::abort(std::string_view message, int exitCode) {
-  std::fprintf(stderr, "vrf: rank %d: %.*s\n", rank_, static_cast<int>(message.size()),
-               message.data());
+  // The one-line form of every vrf error, the rank last; Open MPI's own banner follows on later
+  // lines. Exit code 1 is bad input, anything else a failure inside vrf.
+  std::string line(message);
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::fprintf(stderr, "vrf: %s: %s (rank %d)\n", exitCode == 1 ? "error" : "internal error", line.c_str(), rank_);
   std::fflush(stderr);
   MPI_Abort(impl_->comm, exitCode);
   std::_Exit(exitCode);  // MPI_Abort does not return; this keeps [[noreturn]] honest
