@@ -24,6 +24,9 @@ foreach(source IN LISTS test_sources)
                        PROPERTIES ENVIRONMENT "VRF_TEST_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
 endforeach()
 
+# The hostile-input test writes zlib bombs itself.
+target_link_libraries(hostile_input_test PRIVATE ZLIB::ZLIB)
+
 add_executable(mpi_binary_swap ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_binary_swap_main.cpp)
 target_link_libraries(mpi_binary_swap PRIVATE vrf::parallel)
 # Open MPI refuses root and more ranks than cores, and pins np <= 2 to one core; other MPIs ignore these.
