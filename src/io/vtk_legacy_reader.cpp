@@ -234,6 +234,7 @@ class LegacyParser {
 
   /// Reads one attribute of the current section; false if `keyword` is not one.
   bool readAttribute(std::string_view keyword) {
+    declaredAt_ = cursor_.lastTokenStart();  // the keyword: where a duplicate's message points
     const auto is = [&](std::string_view name) { return equalsIgnoreCase(keyword, name); };
     if (is("SCALARS")) {
       readScalars();
@@ -299,7 +300,7 @@ class LegacyParser {
     const std::uint64_t count = checkedProduct(tuples, static_cast<std::uint64_t>(components));
     if (section != Section::None) {
       // Checked before the values are read: a duplicate costs nothing to find.
-      const std::size_t place = cursor_.lastTokenStart();
+      const std::size_t place = declaredAt_;
       std::map<std::string, std::size_t>& seen = section == Section::Point ? pointArrayPlaces_ : cellArrayPlaces_;
       if (const auto earlier = seen.find(name); earlier != seen.end())
         cursor_.failAtLine(place, std::string(sectionName(section)) + " array '" + name + "' is defined twice (" +
@@ -342,6 +343,7 @@ class LegacyParser {
         skipMetadata(components);
         continue;
       }
+      declaredAt_ = cursor_.lastTokenStart();  // the array's own line
       readArrayData(name, components, typeFromName(typeName, "FIELD array '" + name + "'"), false, section,
                     arrayTuples);
     }
@@ -453,6 +455,7 @@ class LegacyParser {
   std::map<std::string, std::size_t> pointArrayPlaces_;
   std::map<std::string, std::size_t> cellArrayPlaces_;
   MemoryEstimate memory_;
+  std::size_t declaredAt_ = 0;  ///< Byte offset of the array declaration being read.
 };
 
 }  // namespace

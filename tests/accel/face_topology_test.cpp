@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include "vrf/accel/hex_intersect.h"
 #include "vrf/core/error.h"
 
@@ -93,4 +95,33 @@ TEST(FaceTopology, FacesOfUnitCubeAreOutwardCounterClockwise) {
 }
 
 }  // namespace
+TEST(FaceTopology, ManyCopiesOfOneHexAreRejectedInLinearithmicTime) {
+  // Issue 13: one hex repeated 32,000 times put 96,000 faces in one bucket; comparing them pairwise
+  // took 104 s before the error. Sorted runs take milliseconds.
+  mesh::HexMesh m = gridMesh(1, 1, 1);
+  const mesh::Hex hex = m.cells[0];
+  m.cells.assign(32000, hex);
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    FaceTopology topology(m);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    // The smallest offender is the third copy's face 0: cells 0 and 1 pair, cell 2 is one too many.
+    EXPECT_EQ(std::string(e.what()), "mesh: cell 2 face 0: face shared by more than two cells (non-conforming mesh)");
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+}
+
+TEST(FaceTopology, DuplicatePairIsMatchedLikeAnyOtherPair) {
+  // Two copies of one hex share all six faces: a legal (if odd) pairing, as before.
+  mesh::HexMesh m = gridMesh(1, 1, 1);
+  m.cells.push_back(m.cells[0]);
+  const FaceTopology topology(m);
+  EXPECT_EQ(topology.interiorFaceCount(), 6u);
+  for (unsigned face = 0; face < 6; ++face) {
+    EXPECT_EQ(topology.neighbour(0, face), 1u);
+    EXPECT_EQ(topology.neighbourFace(0, face), face);
+  }
+}
+
 }  // namespace vrf::accel

@@ -221,7 +221,8 @@ TEST(ParsePvtuPieceList, ResolvesAgainstTheDirectory) {
     <Piece Source="/abs/run_2.vtu"/>
   </PUnstructuredGrid>
 </VTKFile>)";
-  const std::vector<fs::path> pieces = parsePvtuPieceList(text, "/data/case/run.pvtu");
+  // The absolute piece is followed only when outside pieces are allowed (issue 13).
+  const std::vector<fs::path> pieces = parsePvtuPieceList(text, "/data/case/run.pvtu", true);
   ASSERT_EQ(pieces.size(), 3u);
   EXPECT_EQ(pieces[0], fs::path("/data/case/run_0.vtu"));
   EXPECT_EQ(pieces[1], fs::path("/data/case/sub/run_1.vtu"));
@@ -332,7 +333,58 @@ TEST_F(PvtuFiles, BrokenPieceNamesThePieceFile) {
   const fs::path path = writeSet(false);
   std::ofstream(directory_ / "pieces/box_2.vtu") << "<VTKFile type=\"UnstructuredGrid\"><UnstructuredGrid/></VTKFile>";
   const std::string message = messageOf([&] { readPvtu(path); });
-  EXPECT_EQ(message, (directory_ / "pieces/box_2.vtu").string() + ": UnstructuredGrid (line 1): no <Piece> element");
+  // One line naming the .pvtu, the piece, then the piece file's own place and problem.
+  EXPECT_EQ(message, (directory_ / "box.pvtu").string() + ": piece 2: " + (directory_ / "pieces/box_2.vtu").string() +
+                         ": UnstructuredGrid (line 1): no <Piece> element");
+}
+
+std::string pvtuNaming(const std::vector<std::string>& sources) {
+  std::string text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"0.1\">\n<PUnstructuredGrid>\n";
+  for (const std::string& source : sources) text += "<Piece Source=\"" + source + "\"/>\n";
+  return text + "</PUnstructuredGrid>\n</VTKFile>\n";
+}
+
+TEST(ParsePvtuPieceList, RefusesPiecesOutsideTheFolder) {
+  EXPECT_EQ(messageOf([] { parsePvtuPieceList(pvtuNaming({"a.vtu", "/etc/shadow"}), "/data/case/run.pvtu"); }),
+            "/data/case/run.pvtu: Piece 1 (line 5): Source \"/etc/shadow\" leaves the folder of the .pvtu; pieces must "
+            "lie in it or below it (--allow-outside-pieces follows such paths)");
+  EXPECT_NE(messageOf([] { parsePvtuPieceList(pvtuNaming({"sub/../../x.vtu"}), "/data/case/run.pvtu"); })
+                .find("leaves the folder"),
+            std::string::npos);
+  // Climbing within the folder stays inside it; "..x.vtu" is a name, not a parent.
+  const std::vector<fs::path> inside =
+      parsePvtuPieceList(pvtuNaming({"sub/../a.vtu", "..x.vtu"}), "/data/case/run.pvtu");
+  ASSERT_EQ(inside.size(), 2u);
+  EXPECT_EQ(inside[0], fs::path("/data/case/a.vtu"));
+  EXPECT_EQ(inside[1], fs::path("/data/case/..x.vtu"));
+  const std::vector<fs::path> allowed = parsePvtuPieceList(pvtuNaming({"../b.vtu"}), "/data/case/run.pvtu", true);
+  ASSERT_EQ(allowed.size(), 1u);
+  EXPECT_EQ(allowed[0], fs::path("/data/b.vtu"));
+}
+
+TEST(ParsePvtuPieceList, RefusesAPieceListedTwice) {
+  EXPECT_EQ(messageOf([] { parsePvtuPieceList(pvtuNaming({"a.vtu", "b.vtu", "./a.vtu"}), "/d/run.pvtu"); }),
+            "/d/run.pvtu: Piece 2 (line 6): Source \"./a.vtu\" names the same file as piece 0; every piece must be "
+            "listed once");
+}
+
+TEST_F(PvtuFiles, PiecesShareTheMemoryBudget) {
+  const fs::path path = writeSet(true);
+  // A budget smaller than the first piece's file stops at piece 0; a large one reads everything.
+  EXPECT_EQ(readPvtu(path, {std::uint64_t{1} << 30, false}).cellCount(), SplitBox().cellCount());
+  // The .pvtu's own text is charged first; piece 0 gets what it leaves.
+  const std::uint64_t pvtuBytes = fs::file_size(path);
+  const std::string message = messageOf([&] { readPvtu(path, {pvtuBytes + 100, false}); });
+  EXPECT_EQ(message.rfind(path.string() + ": piece 0: " + (directory_ / "pieces/box_0.vtu").string() +
+                              ": the file brings the read to an estimated ", 0),
+            0u)
+      << message;
+  EXPECT_NE(message.find("memory budget of 100 B"), std::string::npos) << message;
+  // A budget the first pieces use up stops at the piece that finds nothing left.
+  const std::uint64_t firstPiece = 2 * fs::file_size(directory_ / "pieces/box_0.vtu");
+  const std::string later = messageOf([&] { readPvtu(path, {pvtuBytes + firstPiece + 4000, false}); });
+  EXPECT_EQ(later.find(path.string() + ": piece 0"), std::string::npos) << later;
+  EXPECT_NE(later.find("memory budget"), std::string::npos) << later;
 }
 
 }  // namespace

@@ -515,5 +515,40 @@ TEST(VtkLegacyReader, MalformedCorpusThrowsOneLineInputErrors) {
   EXPECT_GE(files, 13);
 }
 
+// Issue 13: duplicate array names and the memory budget.
+
+TEST(VtkLegacyReaderLimits, DuplicateArrayNamesAreRefusedNamingBothLines) {
+  const std::string text = kAsciiHeader + kAsciiCubePoints + kAsciiCubeCells +
+                           "POINT_DATA 8\nSCALARS p float 1\nLOOKUP_TABLE default\n0 1 2 3 4 5 6 7\n"
+                           "VECTORS p float\n0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n";
+  // Lines: 1-4 header, 5-7 points, 8-11 cells, 12 POINT_DATA, 13 SCALARS, 15 values, 16 VECTORS.
+  EXPECT_EQ(parseError(text), "test.vtk: line 16: POINT_DATA array 'p' is defined twice (line 13 and line 16): rename one");
+  // The same name in POINT_DATA and CELL_DATA is two different arrays.
+  const std::string both = kAsciiHeader + kAsciiCubePoints + kAsciiCubeCells +
+                           "POINT_DATA 8\nSCALARS p float 1\nLOOKUP_TABLE default\n0 1 2 3 4 5 6 7\n"
+                           "CELL_DATA 1\nSCALARS p float 1\nLOOKUP_TABLE default\n9\n";
+  const mesh::HexMesh m = parse(both);
+  ASSERT_NE(m.pointData.find("p"), nullptr);
+  ASSERT_NE(m.cellData.find("p"), nullptr);
+  EXPECT_EQ(m.cellData.find("p")->values[0], 9.0f);
+}
+
+TEST(VtkLegacyReaderLimits, MemoryBudgetStopsTheBlockThatPassesIt) {
+  const std::string text = kAsciiHeader + kAsciiCubePoints + kAsciiCubeCells;
+  bool binary = false;
+  EXPECT_EQ(parseVtkLegacy(text, "cube.vtk", &binary, 4096).cellCount(), 1u);
+  // The file (held whole) plus the 24 point values as floats: 96 bytes more than the file.
+  const std::string message = [&] {
+    try {
+      parseVtkLegacy(text, "cube.vtk", &binary, text.size() + 95);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }();
+  EXPECT_EQ(message.rfind("cube.vtk: line 5: POINTS brings the read to an estimated ", 0), 0u) << message;
+  EXPECT_NE(message.find(describeBytes(text.size() + 96)), std::string::npos) << message;
+}
+
 }  // namespace
 }  // namespace vrf::io

@@ -648,5 +648,56 @@ TEST(VtuCorpus, EveryFileFailsWithItsMessage) {
   EXPECT_GE(files, 13u);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Issue 13: the memory budget and duplicate array names.
+
+TEST(VtuReaderLimits, MemoryBudgetStopsAZlibBombBeforeInflating) {
+  // 100 M points (1.2 GB) from 1145 copies of one 1 MiB block of zeros: every block passes the
+  // ratio check, so only the budget stops it, from the header, before any block is inflated.
+  const std::string zeros(std::size_t{1} << 20, '\0');
+  const std::string block = zlibCompress(zeros);
+  const std::uint64_t total = 1200000000, blockSize = zeros.size();
+  const std::uint64_t blocks = (total + blockSize - 1) / blockSize;
+  Encoder words({Format::AppendedRaw, true});
+  std::string header = words.word(blocks) + words.word(blockSize) + words.word(total - (blocks - 1) * blockSize);
+  std::string payload;
+  for (std::uint64_t b = 0; b < blocks; ++b) {
+    header += words.word(block.size());
+    payload += block;
+  }
+  const std::string text =
+      appendedHeader(" compressor=\"vtkZLibDataCompressor\"") + header + payload + "</AppendedData></VTKFile>";
+  ASSERT_LT(text.size(), 4u << 20);
+  const std::string message = messageOf([&] { parseVtu(text, "bomb.vtu", std::uint64_t{64} << 20); });
+  EXPECT_EQ(message.rfind("bomb.vtu: Points DataArray (line 3): this array brings the read to an estimated ", 0), 0u)
+      << message;
+  // The estimate: the file twice (bytes and XML copy), 1.2 GB decoded and 8 B per point held.
+  const std::uint64_t estimate = 2 * text.size() + total + total / 4 * 8;
+  EXPECT_NE(message.find(describeBytes(estimate)), std::string::npos) << message << " vs " << describeBytes(estimate);
+  EXPECT_NE(message.find("more than the memory budget of 64.0 MiB (raise it with --max-memory)"), std::string::npos)
+      << message;
+}
+
+TEST(VtuReaderLimits, AnOrdinaryFileFitsASmallBudget) {
+  const std::string text = encodeBox({Format::AppendedRaw, true});
+  EXPECT_EQ(parseVtu(text, "box.vtu", std::uint64_t{1} << 20).cellCount(), 2u);
+  // Below the file's own size (held twice) nothing can be read.
+  const std::string message = messageOf([&] { parseVtu(text, "box.vtu", text.size()); });
+  EXPECT_EQ(message.rfind("box.vtu: the file brings the read to an estimated ", 0), 0u) << message;
+}
+
+TEST(VtuReaderLimits, DuplicateArrayNamesAreRefusedNamingBoth) {
+  std::string text = encodeBox({Format::Ascii});
+  const std::size_t at = text.find("</PointData>");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "<DataArray type=\"Float32\" Name=\"p\" format=\"ascii\">1 2 3 4 5 6 7 8 9 10 11 12</DataArray>\n");
+  const std::string message = messageOf([&] { parseVtu(text, "dup.vtu"); });
+  EXPECT_NE(message.find("PointData holds a second array named \"p\" (the first is DataArray \"p\" (line "),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(message.rfind("dup.vtu: DataArray \"p\" (line ", 0), 0u) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+}
+
 }  // namespace
 }  // namespace vrf::io
