@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
+#include "vrf/io/input_file.h"
 #include "vrf/render/camera_exchange.h"
 
 namespace vrf::app {
@@ -41,7 +42,7 @@ std::string outputFormat(const CameraOptions& o) {
 
 void runConvert(const CameraOptions& o) {
   const std::string format = outputFormat(o);
-  const std::string text = readWholeFile(o.input);
+  const std::string text = io::readInputFile(o.input);  // a FIFO would block forever
   render::CameraDesc desc;
   render::VisItView3D visitIn;
   if (o.from == "visit") {

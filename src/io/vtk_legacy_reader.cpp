@@ -116,6 +116,7 @@ class LegacyParser {
     const LegacyType type = readType("POINTS");
     const std::vector<float> xyz = cursor_.readValues<float>(type, checkedProduct(count, 3), "POINTS");
     skipMetadata(3);
+    memory_.add(xyz.size() * sizeof(float), cursor_.linePlace(cursor_.lastTokenStart()), "converting POINTS");
     points_.resize(xyz.size() / 3);
     for (std::size_t i = 0; i < points_.size(); ++i) points_[i] = Vec3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     havePoints_ = true;
