@@ -96,12 +96,24 @@ std::uint64_t saturatingProduct(std::uint64_t a, std::uint64_t b, std::uint64_t 
   return ab * c;
 }
 
+namespace {
+
+std::uint64_t saturatingSum(std::uint64_t a, std::uint64_t b) {
+  return b > std::numeric_limits<std::uint64_t>::max() - a ? std::numeric_limits<std::uint64_t>::max() : a + b;
+}
+
+}  // namespace
+
 void MemoryEstimate::add(std::uint64_t bytes, std::string_view place, std::string_view what) {
-  bytes_ = bytes > std::numeric_limits<std::uint64_t>::max() - bytes_ ? std::numeric_limits<std::uint64_t>::max()
-                                                                      : bytes_ + bytes;
-  if (bytes_ > budget_)
+  require(bytes, place, what);
+  bytes_ = saturatingSum(bytes_, bytes);
+}
+
+void MemoryEstimate::require(std::uint64_t transientBytes, std::string_view place, std::string_view what) const {
+  const std::uint64_t peak = saturatingSum(bytes_, transientBytes);
+  if (peak > budget_)
     throwInputError(source_, place,
-                    std::string(what) + " brings the read to an estimated " + describeBytes(bytes_) +
+                    std::string(what) + " brings the read to an estimated " + describeBytes(peak) +
                         " in memory, more than the memory budget of " + describeBytes(budget_) +
                         " (raise it with --max-memory)");
 }

@@ -448,9 +448,9 @@ class VtuParser {
     return *value;
   }
 
-  /// Decodes a DataArray of expected.tuples tuples, in any format. The decoded bytes plus
-  /// `heldBytesPerValue` per value (what the caller keeps: 4 for floats, 8 for int64) are
-  /// charged to the memory estimate before anything is allocated.
+  /// Decodes a DataArray of expected.tuples tuples, in any format. Before anything is allocated,
+  /// `heldBytesPerValue` per value (what the caller keeps: 4 for floats, 8 for int64) is charged
+  /// to the memory estimate, and the decoded bytes must fit on top of it while they are converted.
   RawArray readArray(pugi::xml_node node, const Expected& expected, std::uint64_t heldBytesPerValue = 4) const {
     RawArray array;
     const pugi::xml_attribute typeAttribute = node.attribute("type");
@@ -469,9 +469,11 @@ class VtuParser {
     const std::uint64_t expectedValues = expected.tuples * array.components;
     const std::uint64_t expectedBytes = expectedValues * elementSize;
     const std::string_view format = node.attribute("format").value();
+    // What the caller keeps stays charged; the decoded buffer only while it is converted.
     const auto reserve = [&](std::uint64_t decodedBytes) {
-      memory_.add(decodedBytes + saturatingProduct(decodedBytes / elementSize, heldBytesPerValue), placeOf(node),
-                  "this array");
+      const std::string place = placeOf(node);
+      memory_.add(saturatingProduct(decodedBytes / elementSize, heldBytesPerValue), place, "this array");
+      memory_.require(decodedBytes, place, "this array");
     };
     try {
       std::string storage;

@@ -671,8 +671,9 @@ TEST(VtuReaderLimits, MemoryBudgetStopsAZlibBombBeforeInflating) {
   const std::string message = messageOf([&] { parseVtu(text, "bomb.vtu", std::uint64_t{64} << 20); });
   EXPECT_EQ(message.rfind("bomb.vtu: Points DataArray (line 3): this array brings the read to an estimated ", 0), 0u)
       << message;
-  // The estimate: the file twice (bytes and XML copy), 1.2 GB decoded and 8 B per point held.
-  const std::uint64_t estimate = 2 * text.size() + total + total / 4 * 8;
+  // The estimate: the file twice (bytes and XML copy) and 8 B kept per coordinate value (the
+  // floats, then the points): already past the budget before the 1.2 GB buffer is considered.
+  const std::uint64_t estimate = 2 * text.size() + total / 4 * 8;
   EXPECT_NE(message.find(describeBytes(estimate)), std::string::npos) << message << " vs " << describeBytes(estimate);
   EXPECT_NE(message.find("more than the memory budget of 64.0 MiB (raise it with --max-memory)"), std::string::npos)
       << message;

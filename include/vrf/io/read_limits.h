@@ -41,6 +41,9 @@ class MemoryEstimate {
   /// Adds `bytes` (saturating) for `what`; InputError "<source>: <place>: <what> needs an
   /// estimated N in memory, more than the memory budget of M (--max-memory)" past the budget.
   void add(std::uint64_t bytes, std::string_view place, std::string_view what);
+  /// Checks that `transientBytes` more (a decoding buffer freed again soon) fit on top of what is
+  /// held, without keeping them; the same InputError as add() when they do not.
+  void require(std::uint64_t transientBytes, std::string_view place, std::string_view what) const;
   std::uint64_t bytes() const { return bytes_; }
   std::uint64_t budget() const { return budget_; }
 
