@@ -25,6 +25,9 @@ foreach(source IN LISTS test_sources)
                        PROPERTIES ENVIRONMENT "VRF_TEST_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
 endforeach()
 
+# The hostile-input test writes zlib bombs itself.
+target_link_libraries(hostile_input_test PRIVATE ZLIB::ZLIB)
+
 add_executable(mpi_binary_swap ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_binary_swap_main.cpp)
 target_link_libraries(mpi_binary_swap PRIVATE vrf::parallel)
 # Open MPI refuses root and more ranks than cores, and pins np <= 2 to one core; other MPIs ignore these.
@@ -86,7 +89,8 @@ if(VRF_FUZZ)
   foreach(source IN LISTS fuzz_sources)
     get_filename_component(fuzz_name ${source} NAME_WE)
     add_executable(${fuzz_name} ${source})
-    target_link_libraries(${fuzz_name} PRIVATE vrf::io)
+    # vrf::app brings every module, so targets for any reader (scene, camera, images) link.
+    target_link_libraries(${fuzz_name} PRIVATE vrf::app)
     target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
     target_compile_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
   endforeach()

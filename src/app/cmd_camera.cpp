@@ -14,6 +14,7 @@
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/interchange/camera_exchange.h"
+#include "vrf/io/input_file.h"
 
 namespace vrf::app {
 namespace {
@@ -41,7 +42,7 @@ std::string outputFormat(const CameraOptions& o) {
 
 void runConvert(const CameraOptions& o) {
   const std::string format = outputFormat(o);
-  const std::string text = readWholeFile(o.input);
+  const std::string text = io::readInputFile(o.input);  // a FIFO would block forever
   render::CameraDesc desc;
   interchange::VisItView3D visitIn;
   if (o.from == "visit") {

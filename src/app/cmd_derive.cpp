@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "read_limit_options.h"
 #include "vrf/core/error.h"
 #include "vrf/core/output_plan.h"
 #include "vrf/io/mesh_files.h"
@@ -21,6 +22,7 @@ namespace vrf::app {
 namespace {
 
 struct DeriveCliOptions {
+  std::string invalid = "error";
   std::string input;
   std::string output;
   std::string method = "tensor";
@@ -108,7 +110,9 @@ void run(const DeriveCliOptions& o) {
   OutputPlan plan;
   for (const std::filesystem::path& file : io::meshFiles(o.input)) plan.addInput(file);
   const std::size_t output = plan.addOutput(o.output, "-o");
-  const io::LoadedMesh loaded = io::readMesh(o.input);
+  const io::LoadedMesh loaded =
+      io::readMesh(o.input, {o.invalid == "warn" ? mesh::ValidationPolicy::Warn : mesh::ValidationPolicy::Error});
+  for (const std::string& warning : loaded.warnings) std::fprintf(stderr, "vrf: %s\n", warning.c_str());
   const orientation::DeriveResult r = orientation::deriveMesh(loaded.mesh, options);
   io::writeVtu(r.mesh, plan.open(output));
   plan.commit();
@@ -146,6 +150,9 @@ void registerDeriveCommand(CLI::App& app) {
   cmd->add_option("--clip-plane", o->clipPlanes, "Keep cells with (centroid - o).n >= 0: ox,oy,oz,nx,ny,nz (repeatable)");
   cmd->add_option("--threshold", o->threshold, "Keep cells whose nodes all have NAME in [LO, HI]: NAME:LO:HI");
   cmd->add_option("--threshold-component", o->thresholdComponent, "Component tested by --threshold (-1 = magnitude)");
+  cmd->add_option("--invalid", o->invalid, "Invalid cells or NaN/Inf values: error (default) or warn")
+      ->check(CLI::IsMember({"error", "warn"}));
+  addReadLimitOptions(*cmd);
   cmd->callback([o] { run(*o); });
 }
 

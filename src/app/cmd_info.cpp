@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "read_limit_options.h"
+#include "vrf/io/read_limits.h"
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
 #include "vrf/core/atomic_file.h"
@@ -207,14 +209,19 @@ void registerInfoCommand(CLI::App& app) {
   cmd->add_option("--scene", options->scene,
                   "Report the camera this scene resolves to for FILE (default: the automatic camera at 512x512)");
   cmd->add_flag("--strict", options->strict, "Exit with status 1 if validation finds problems");
+  addReadLimitOptions(*cmd);
   cmd->callback([options] {
     io::LoadedMesh loaded = io::readMesh(options->file, {mesh::ValidationPolicy::Warn});
     nlohmann::json info = describe(loaded, options->file);
     info.update(describeRender(loaded.mesh, options->scene));
-    if (options->json)
+    const std::uint64_t budget = io::defaultReadLimits().memoryBudgetBytes;
+    info["memory_budget_bytes"] = budget;
+    if (options->json) {
       std::cout << info.dump(2) << "\n";
-    else
+    } else {
       printText(info);
+      std::cout << "  memory budget: " << io::describeBytes(budget) << " (--max-memory)\n";
+    }
     std::cout.flush();
     if (options->strict && !loaded.validation.clean())
       throwInputError(options->file, "validation", loaded.validation.lines().front());

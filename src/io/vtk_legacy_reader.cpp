@@ -1,6 +1,7 @@
 #include "vrf/io/vtk_legacy_reader.h"
 
 #include <array>
+#include <map>
 #include <limits>
 #include <optional>
 #include <span>
@@ -49,7 +50,12 @@ std::vector<float> expandSymmetricTensors(const std::vector<float>& six) {
 /// Parses the whole file into points, cells and arrays, then hands them to MeshBuilder.
 class LegacyParser {
  public:
-  LegacyParser(std::string_view bytes, const std::string& source) : cursor_(bytes, source), source_(source) {}
+  LegacyParser(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes)
+      : cursor_(bytes, source), source_(source), memory_(memoryBudgetBytes, source) {
+    // The file's bytes are held while it is parsed; the points are held twice while converted.
+    memory_.add(bytes.size(), "", "the file");
+    cursor_.setMemoryEstimate(&memory_);
+  }
 
   mesh::HexMesh parse(bool* isBinary) {
     readHeader();
@@ -110,6 +116,7 @@ class LegacyParser {
     const LegacyType type = readType("POINTS");
     const std::vector<float> xyz = cursor_.readValues<float>(type, checkedProduct(count, 3), "POINTS");
     skipMetadata(3);
+    memory_.add(xyz.size() * sizeof(float), cursor_.linePlace(cursor_.lastTokenStart()), "converting POINTS");
     points_.resize(xyz.size() / 3);
     for (std::size_t i = 0; i < points_.size(); ++i) points_[i] = Vec3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     havePoints_ = true;
@@ -228,6 +235,7 @@ class LegacyParser {
 
   /// Reads one attribute of the current section; false if `keyword` is not one.
   bool readAttribute(std::string_view keyword) {
+    declaredAt_ = cursor_.lastTokenStart();  // the keyword: where a duplicate's message points
     const auto is = [&](std::string_view name) { return equalsIgnoreCase(keyword, name); };
     if (is("SCALARS")) {
       readScalars();
@@ -291,6 +299,16 @@ class LegacyParser {
                      Section section, std::uint64_t tuples) {
     const std::string what = "array '" + name + "'";
     const std::uint64_t count = checkedProduct(tuples, static_cast<std::uint64_t>(components));
+    if (section != Section::None) {
+      // Checked before the values are read: a duplicate costs nothing to find.
+      const std::size_t place = declaredAt_;
+      std::map<std::string, std::size_t>& seen = section == Section::Point ? pointArrayPlaces_ : cellArrayPlaces_;
+      if (const auto earlier = seen.find(name); earlier != seen.end())
+        cursor_.failAtLine(place, std::string(sectionName(section)) + " array '" + name + "' is defined twice (" +
+                                      cursor_.linePlace(earlier->second) + " and " + cursor_.linePlace(place) +
+                                      "): rename one");
+      seen.emplace(name, place);
+    }
     if (section == Section::Point && name == "GlobalNodeIds" && components == 1 && !isFloating(type.type)) {
       globalNodeIds_ = cursor_.readValues<std::int64_t>(type, count, what);
       skipMetadata(components);
@@ -326,6 +344,7 @@ class LegacyParser {
         skipMetadata(components);
         continue;
       }
+      declaredAt_ = cursor_.lastTokenStart();  // the array's own line
       readArrayData(name, components, typeFromName(typeName, "FIELD array '" + name + "'"), false, section,
                     arrayTuples);
     }
@@ -433,12 +452,18 @@ class LegacyParser {
   mesh::FieldSet pointData_;
   mesh::FieldSet cellData_;
   std::vector<std::int64_t> globalNodeIds_;
+  /// Where each array of a section was declared: a second array of one name is refused.
+  std::map<std::string, std::size_t> pointArrayPlaces_;
+  std::map<std::string, std::size_t> cellArrayPlaces_;
+  MemoryEstimate memory_;
+  std::size_t declaredAt_ = 0;  ///< Byte offset of the array declaration being read.
 };
 
 }  // namespace
 
-mesh::HexMesh parseVtkLegacy(std::string_view bytes, const std::string& source, bool* isBinary) {
-  return LegacyParser(bytes, source).parse(isBinary);
+mesh::HexMesh parseVtkLegacy(std::string_view bytes, const std::string& source, bool* isBinary,
+                             std::uint64_t memoryBudgetBytes) {
+  return LegacyParser(bytes, source, memoryBudgetBytes).parse(isBinary);
 }
 
 }  // namespace vrf::io

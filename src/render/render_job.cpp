@@ -1,4 +1,5 @@
 #include "vrf/render/render_job.h"
+#include "vrf/render/work_budget.h"
 
 #include <unistd.h>
 
@@ -304,6 +305,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
       start = Clock::now();
       field.emplace(prepareField(mesh, scene, frameSource->source(), frameSource->fieldContext()));
       RenderParameters parameters = resolveParameters(scene, *field);
+      checkWorkBudget(parameters, *field, scene.image.width, scene.image.height);
       frameSource->adaptParameters(parameters);
       if (traversal) renderer.emplace(*field, *traversal, parameters, frameSource->sampleRegion());
       report.times.pipeline += secondsSince(start);
