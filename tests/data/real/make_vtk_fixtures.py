@@ -10,12 +10,17 @@ cell id i + 3 j + 6 k. Arrays (the formulas the tests check against):
   point "p"        Float64     x y + z
   cell  "cell_c"   Float64     cx + 2 cy + 3 cz at the cell centre (cx, cy, cz)
   cell  "cell_id"  Int32       the cell id
+  point "GlobalNodeIds"  Int64 (vtkTypeInt64Array)  5000000000 + node id (past 32 bits, as vrf's 64-bit ids)
+  field "TimeValue"      Float64, 0.25 (dataset-level, as ParaView writes it; readers drop it)
+U's L2-norm range is computed before writing, as ParaView does to colour by magnitude, so the
+writers emit the InformationKey (XML) and METADATA INFORMATION (legacy) blocks they then carry.
 """
 
 import os
 import sys
 
-from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkFloatArray, vtkIntArray, vtkPoints, vtkVersion
+from vtkmodules.vtkCommonCore import (vtkDoubleArray, vtkFloatArray, vtkIntArray, vtkTypeInt64Array, vtkPoints,
+                                      vtkVersion)
 from vtkmodules.vtkCommonDataModel import VTK_HEXAHEDRON, VTK_VOXEL, vtkUnstructuredGrid
 from vtkmodules.vtkIOLegacy import vtkUnstructuredGridWriter
 from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridWriter
@@ -41,6 +46,9 @@ def box(cell_type=VTK_HEXAHEDRON):
     u.SetNumberOfComponents(3)
     p = vtkDoubleArray()
     p.SetName("p")
+    # Not vtkIdTypeArray: VTK 9.1's legacy writer stores vtkIdType as 32-bit int and would wrap.
+    ids = vtkTypeInt64Array()
+    ids.SetName("GlobalNodeIds")
     for k in range(NZ + 1):
         for j in range(NY + 1):
             for i in range(NX + 1):
@@ -48,14 +56,21 @@ def box(cell_type=VTK_HEXAHEDRON):
                 points.InsertNextPoint(x, y, z)
                 u.InsertNextTuple3(y, -x, 0.5 * z)
                 p.InsertNextValue(x * y + z)
+                ids.InsertNextValue(5000000000 + node_id(i, j, k))
     grid.SetPoints(points)
     grid.GetPointData().AddArray(u)
     grid.GetPointData().SetVectors(u)
     grid.GetPointData().AddArray(p)
+    grid.GetPointData().AddArray(ids)
+    u.GetRange(-1)
+    time = vtkDoubleArray()
+    time.SetName("TimeValue")
+    time.InsertNextValue(0.25)
+    grid.GetFieldData().AddArray(time)
     c = vtkDoubleArray()
     c.SetName("cell_c")
-    ids = vtkIntArray()
-    ids.SetName("cell_id")
+    cell_ids = vtkIntArray()
+    cell_ids.SetName("cell_id")
     grid.Allocate(NX * NY * NZ)
     for k in range(NZ):
         for j in range(NY):
@@ -71,9 +86,9 @@ def box(cell_type=VTK_HEXAHEDRON):
                 x0, y0, z0 = node_xyz(i, j, k)
                 x1, y1, z1 = node_xyz(i + 1, j + 1, k + 1)
                 c.InsertNextValue(0.5 * (x0 + x1) + 2 * 0.5 * (y0 + y1) + 3 * 0.5 * (z0 + z1))
-                ids.InsertNextValue(i + NX * j + NX * NY * k)
+                cell_ids.InsertNextValue(i + NX * j + NX * NY * k)
     grid.GetCellData().AddArray(c)
-    grid.GetCellData().AddArray(ids)
+    grid.GetCellData().AddArray(cell_ids)
     return grid
 
 
@@ -123,18 +138,22 @@ def main(out):
     w.SetEncodeAppendedData(0)
     write(w, box(VTK_VOXEL), os.path.join(out, "box_voxel.vtu"))
 
-    pieces(grid, out)
+    pieces(grid, out, "box_pieces.pvtu")  # merged by GlobalNodeIds
+    no_ids = vtkUnstructuredGrid()
+    no_ids.DeepCopy(grid)
+    no_ids.GetPointData().RemoveArray("GlobalNodeIds")
+    pieces(no_ids, out, "box_pieces_no_ids.pvtu")  # merged by coordinates
     print(f"VTK {vtkVersion.GetVTKVersion()} wrote {out}")
 
 
-def pieces(grid, out):
+def pieces(grid, out, name):
     """Two pieces split by VTK's own piece extraction, written by the parallel XML writer."""
     from vtkmodules.vtkFiltersParallel import vtkExtractUnstructuredGridPiece
     extract = vtkExtractUnstructuredGridPiece()
     extract.SetInputData(grid)
     w = vtkXMLPUnstructuredGridWriter()
     w.SetInputConnection(extract.GetOutputPort())
-    w.SetFileName(os.path.join(out, "box_pieces.pvtu"))
+    w.SetFileName(os.path.join(out, name))
     w.SetNumberOfPieces(2)
     w.SetStartPiece(0)
     w.SetEndPiece(1)
@@ -142,7 +161,7 @@ def pieces(grid, out):
     w.SetEncodeAppendedData(0)
     w.SetCompressorTypeToZLib()
     if w.Write() != 1:
-        sys.exit("VTK failed to write box_pieces.pvtu")
+        sys.exit(f"VTK failed to write {name}")
 
 
 if __name__ == "__main__":
