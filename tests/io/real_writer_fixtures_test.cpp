@@ -192,6 +192,12 @@ TEST(RealWriterFixtures, VtkXmlEveryWriterSetting) {
   EXPECT_EQ(readWholeFile(kData / "real/box_appended_raw.vtu").find("compressor="), std::string::npos);
 }
 
+TEST(RealWriterFixtures, VtkXmlFloat64Points) {
+  const std::string text = readWholeFile(kData / "real/box_points_float64.vtu");
+  ASSERT_NE(text.find("type=\"Float64\" Name=\"Points\""), std::string::npos);
+  expectBoxInWriterOrder(readReal("box_points_float64.vtu", "vtu").mesh, "box_points_float64.vtu");
+}
+
 TEST(RealWriterFixtures, VtkXmlVoxelsBecomeTheSameHexahedra) {
   const LoadedMesh voxels = readReal("box_voxel.vtu", "vtu");
   EXPECT_EQ(voxels.mesh.voxelsConverted, kBoxCells);
@@ -282,7 +288,8 @@ std::array<int, 3> foamGridIndex(const Vec3f& x) {
 }
 
 /// What blockMesh was told, and the field the case was given, as foamToVTK wrote them.
-void expectFoamTimeZero(const mesh::HexMesh& m, const std::string& file) {
+/// `withIds`: foamToVTK -with-ids added a cellID cell array (the OpenFOAM cell number).
+void expectFoamTimeZero(const mesh::HexMesh& m, const std::string& file, bool withIds = false) {
   ASSERT_EQ(m.cellCount(), kFoamCells) << file;
   ASSERT_EQ(m.nodeCount(), kFoamNodes) << file;
   const Bounds3f bounds = m.bounds();
@@ -292,8 +299,14 @@ void expectFoamTimeZero(const mesh::HexMesh& m, const std::string& file) {
   for (const Vec3f& x : m.points) nodes.insert(foamGridIndex(x));
   EXPECT_EQ(nodes.size(), kFoamNodes) << file << ": every grid node once";
 
-  ASSERT_EQ(m.cellData.size(), 2u) << file;
+  ASSERT_EQ(m.cellData.size(), withIds ? 3u : 2u) << file;
   ASSERT_EQ(m.pointData.size(), 2u) << file;
+  if (withIds) {
+    const mesh::DataArray* cellIds = m.cellData.find("cellID");
+    ASSERT_NE(cellIds, nullptr) << file;
+    EXPECT_EQ(cellIds->sourceType, ScalarType::Int32);
+    for (std::size_t c = 0; c < kFoamCells; ++c) EXPECT_EQ(cellIds->at(c, 0), static_cast<float>(c)) << file;
+  }
   const mesh::DataArray* cellU = m.cellData.find("U");
   const mesh::DataArray* pointU = m.pointData.find("U");
   ASSERT_NE(cellU, nullptr) << file;
@@ -341,7 +354,7 @@ TEST(RealWriterFixtures, FoamToVtkXmlTimeSeries) {
   const LoadedMesh first = readMesh(kData / "openfoam/vtk/cavity432_0/internal.vtu");
   EXPECT_EQ(first.format, "vtu");
   EXPECT_TRUE(first.validation.clean());
-  expectFoamTimeZero(first.mesh, "vtk/cavity432_0/internal.vtu");
+  expectFoamTimeZero(first.mesh, "vtk/cavity432_0/internal.vtu", true);
   // The icoFoam steps: the same mesh, a U that moved on from the initial field.
   for (const char* step : {"cavity432_1", "cavity432_2"}) {
     SCOPED_TRACE(step);

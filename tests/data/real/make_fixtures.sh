@@ -38,7 +38,7 @@ foamToVTK -legacy -time 0 -no-boundary >log.foamToVTK.legacy          # legacy b
 mv VTK VTK-legacy-binary
 foamToVTK -legacy -ascii -time 0 -no-boundary >log.foamToVTK.legacy-ascii
 mv VTK VTK-legacy-ascii
-foamToVTK -no-boundary >log.foamToVTK     # default in v1912: XML, all times, with a .series file
+foamToVTK -no-boundary -with-ids >log.foamToVTK  # default in v1912: XML, all times, a .series file
 foamToEnsight >log.foamToEnsight
 
 rm -rf "$foam_out/vtk-legacy-binary" "$foam_out/vtk-legacy-ascii" "$foam_out/vtk" "$foam_out/ensight"

@@ -37,10 +37,13 @@ def node_id(i, j, k):
     return i + (NX + 1) * j + (NX + 1) * (NY + 1) * k
 
 
-def box(cell_type=VTK_HEXAHEDRON):
+def box(cell_type=VTK_HEXAHEDRON, double_points=False):
     grid = vtkUnstructuredGrid()
     points = vtkPoints()
-    points.SetDataTypeToFloat()
+    if double_points:
+        points.SetDataTypeToDouble()
+    else:
+        points.SetDataTypeToFloat()
     u = vtkFloatArray()
     u.SetName("U")
     u.SetNumberOfComponents(3)
@@ -137,6 +140,14 @@ def main(out):
     w.SetDataModeToAppended()
     w.SetEncodeAppendedData(0)
     write(w, box(VTK_VOXEL), os.path.join(out, "box_voxel.vtu"))
+
+    # ParaView's "Save Data" defaults on a mesh with Float64 points: appended raw, zlib, UInt64.
+    w = vtkXMLUnstructuredGridWriter()
+    w.SetDataModeToAppended()
+    w.SetEncodeAppendedData(0)
+    w.SetCompressorTypeToZLib()
+    w.SetHeaderTypeToUInt64()
+    write(w, box(double_points=True), os.path.join(out, "box_points_float64.vtu"))
 
     pieces(grid, out, "box_pieces.pvtu")  # merged by GlobalNodeIds
     no_ids = vtkUnstructuredGrid()
