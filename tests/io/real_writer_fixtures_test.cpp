@@ -40,7 +40,7 @@ std::string where(const std::string& file, const char* what, std::size_t index) 
 // ---- the VTK box (make_vtk_fixtures.py) ------------------------------------------------------
 // 3 x 2 x 2 hexahedra; node (i, j, k) at (0.5 i, 0.25 j, 1 + 0.125 k), id i + 4 j + 12 k; cell
 // (i, j, k) id i + 3 j + 6 k. Point U = (y, -x, 0.5 z), p = x y + z, GlobalNodeIds 5e9 + id;
-// cell cell_c = cx + 2 cy + 3 cz at the centre, cell_id = id.
+// cell cell_c = cx + 2 cy + 3 cz at the centre, cell_id = id, vtkOriginalCellIds = id (vtkIdType).
 
 constexpr int kNx = 3, kNy = 2, kNz = 2;
 constexpr std::size_t kBoxNodes = (kNx + 1) * (kNy + 1) * (kNz + 1);
@@ -100,7 +100,9 @@ void expectBoxContents(const mesh::HexMesh& m, const std::string& file) {
     expectClose(p->at(n, 0), pressureAt(x), where(file, "p at node", n));
   }
 
-  ASSERT_EQ(m.cellData.size(), 2u) << file;
+  ASSERT_EQ(m.cellData.size(), 3u) << file;
+  const mesh::DataArray* original = m.cellData.find("vtkOriginalCellIds");
+  ASSERT_NE(original, nullptr) << file;
   const mesh::DataArray* centre = m.cellData.find("cell_c");
   const mesh::DataArray* ids = m.cellData.find("cell_id");
   ASSERT_NE(centre, nullptr) << file;
@@ -112,6 +114,7 @@ void expectBoxContents(const mesh::HexMesh& m, const std::string& file) {
     const int id = static_cast<int>(ids->at(c, 0));
     ASSERT_TRUE(id >= 0 && static_cast<std::size_t>(id) < kBoxCells) << where(file, "cell_id of cell", c);
     seen.insert(id);
+    EXPECT_EQ(original->at(c, 0), static_cast<float>(id)) << where(file, "vtkOriginalCellIds of cell", c);
     const auto [i, j, k] = boxCellIndex(static_cast<std::size_t>(id));
     for (std::size_t corner = 0; corner < 8; ++corner)
       EXPECT_EQ(m.points[m.cells[c][corner]],
@@ -151,7 +154,9 @@ LoadedMesh readReal(const std::string& name, const std::string& expectedFormat) 
 TEST(RealWriterFixtures, VtkLegacyAscii) {
   const std::string text = readWholeFile(kData / "real/box_legacy_ascii.vtk");
   ASSERT_EQ(text.rfind("# vtk DataFile Version 5.1\n", 0), 0u) << "VTK 9 writes the OFFSETS/CONNECTIVITY layout";
-  ASSERT_NE(text.find("METADATA\nINFORMATION"), std::string::npos);
+  for (const char* section : {"METADATA\nINFORMATION", "SCALARS p double", "LOOKUP_TABLE default", "vtkIdType",
+                              "vtktypeint64", "FIELD FieldData 1\nTimeValue"})
+    EXPECT_NE(text.find(section), std::string::npos) << section;
   expectBoxInWriterOrder(readReal("box_legacy_ascii.vtk", "vtk-legacy-ascii").mesh, "box_legacy_ascii.vtk");
 }
 
@@ -226,7 +231,8 @@ void expectSameMesh(const mesh::HexMesh& merged, const mesh::HexMesh& single, co
     mesh::Hex mapped{};
     for (std::size_t corner = 0; corner < 8; ++corner) mapped[corner] = toSingle[merged.cells[c][corner]];
     EXPECT_EQ(mapped, single.cells[original]) << where(file, "cell", c);
-    EXPECT_EQ(merged.cellData.find("cell_c")->at(c, 0), single.cellData.find("cell_c")->at(original, 0));
+    for (const mesh::DataArray& array : single.cellData.arrays())
+      EXPECT_EQ(merged.cellData.find(array.name)->at(c, 0), array.at(original, 0)) << array.name;
   }
 }
 
@@ -340,7 +346,7 @@ TEST(RealWriterFixtures, FoamToVtkLegacyBinary) {
   const LoadedMesh loaded = readMesh(kData / "openfoam/vtk-legacy-binary/cavity432_0.vtk");
   EXPECT_EQ(loaded.format, "vtk-legacy-binary");
   EXPECT_TRUE(loaded.validation.clean());
-  expectFoamTimeZero(loaded.mesh, "vtk-legacy-binary/cavity432_0.vtk");
+  expectFoamTimeZero(loaded.mesh, "vtk-legacy-binary/cavity432_0.vtk", true);
 }
 
 TEST(RealWriterFixtures, FoamToVtkLegacyAscii) {

@@ -418,72 +418,8 @@ TEST(VtkLegacyReader, CellDataCountMustMatchCells) {
 }
 
 // ---- fixtures -------------------------------------------------------------------------------
-
-/// Node (i, j, k) of the 3x2x2 fixture grid.
-Vec3f fixturePoint(int i, int j, int k) {
-  return {0.5f * static_cast<float>(i), 0.25f * static_cast<float>(j), 1.0f + 0.125f * static_cast<float>(k)};
-}
-
-void expectFixtureGeometry(const mesh::HexMesh& m) {
-  ASSERT_EQ(m.nodeCount(), 12u);
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 3; ++i) EXPECT_EQ(m.points[static_cast<std::size_t>(i + 3 * j + 6 * k)], fixturePoint(i, j, k));
-  ASSERT_EQ(m.cellCount(), 2u);
-  EXPECT_EQ(m.cells[0], (mesh::Hex{0, 1, 4, 3, 6, 7, 10, 9}));
-  EXPECT_EQ(m.cells[1], (mesh::Hex{1, 2, 5, 4, 7, 8, 11, 10}));
-  EXPECT_GT(mesh::minScaledCornerJacobian(m, 0), 0.0);
-  EXPECT_GT(mesh::minScaledCornerJacobian(m, 1), 0.0);
-}
-
-TEST(VtkLegacyReader, FoamToVtkBinaryFixture) {
-  const std::filesystem::path path = kTestDir / "data/legacy/foam_channel_binary.vtk";
-  bool binary = false;
-  const mesh::HexMesh m = parseVtkLegacy(readWholeFile(path), path.string(), &binary);
-  EXPECT_TRUE(binary);
-  expectFixtureGeometry(m);
-  ASSERT_EQ(m.cellData.size(), 3u);
-  EXPECT_EQ(m.cellData.find("cellID")->values, (std::vector<float>{0, 1}));
-  EXPECT_EQ(m.cellData.find("cellID")->sourceType, ScalarType::Int32);
-  EXPECT_EQ(m.cellData.find("p")->values, (std::vector<float>{101325.0f, -2.5f}));
-  EXPECT_EQ(m.cellData.find("U")->values, (std::vector<float>{1, 0, 0, 0.5f, 0.25f, -0.125f}));
-  ASSERT_EQ(m.pointData.size(), 2u);
-  const mesh::DataArray* p = m.pointData.find("p");
-  ASSERT_NE(p, nullptr);
-  for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(p->values[i], 0.5f * static_cast<float>(i));
-  const mesh::DataArray* u = m.pointData.find("U");
-  ASSERT_NE(u, nullptr);
-  EXPECT_EQ(u->components, 3);
-  EXPECT_EQ(u->at(11, 0), 11.0f);
-  EXPECT_EQ(u->at(11, 1), -11.0f);
-  EXPECT_EQ(u->at(11, 2), 0.25f);
-}
-
-TEST(VtkLegacyReader, ParaViewSaveDataVtk51AsciiFixture) {
-  const std::filesystem::path path = kTestDir / "data/legacy/paraview_save_data_51.vtk";
-  bool binary = true;
-  const mesh::HexMesh m = parseVtkLegacy(readWholeFile(path), path.string(), &binary);
-  EXPECT_FALSE(binary);
-  expectFixtureGeometry(m);
-  ASSERT_EQ(m.cellData.size(), 2u);
-  EXPECT_EQ(m.cellData.find("pressure")->values, (std::vector<float>{1.5f, -2.75f}));
-  EXPECT_EQ(m.cellData.find("vtkOriginalCellIds")->values, (std::vector<float>{0, 1}));
-  ASSERT_EQ(m.pointData.size(), 3u);
-  const mesh::DataArray* t = m.pointData.find("temperature");
-  ASSERT_NE(t, nullptr);
-  for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(t->values[i], 300.0f + static_cast<float>(i));
-  EXPECT_EQ(t->sourceType, ScalarType::Float64);
-  const mesh::DataArray* v = m.pointData.find("velocity");
-  ASSERT_NE(v, nullptr);
-  EXPECT_EQ(v->at(0, 0), 1.0f);
-  EXPECT_EQ(v->at(3, 1), 1.0f);
-  EXPECT_EQ(v->at(6, 2), 1.0f);
-  EXPECT_EQ(v->at(11, 0), 1.0f);
-  EXPECT_EQ(v->at(11, 2), 1.0f);
-  EXPECT_EQ(m.pointData.find("vtkOriginalPointIds")->at(11, 0), 11.0f);
-  EXPECT_EQ(m.globalNodeIds, (std::vector<std::int64_t>{1000, 1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008,
-                                                        1009, 1010, 5000000000LL}));
-}
+// Files written by VTK's legacy writer and foamToVTK -legacy are tested in
+// real_writer_fixtures_test.cpp.
 
 // ---- corpus ---------------------------------------------------------------------------------
 

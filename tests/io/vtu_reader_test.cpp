@@ -561,7 +561,8 @@ TEST(VtuReaderErrors, EveryTruncationFailsCleanly) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Fixtures written like real tools write them.
+// A hand-written fixture. Files written by VTK and foamToVTK themselves are tested in
+// real_writer_fixtures_test.cpp.
 
 std::string dataPath(const std::string& name) { return std::string(VRF_TEST_SOURCE_DIR) + "/data/vtu/" + name; }
 
@@ -577,39 +578,6 @@ TEST(VtuFixtures, HandWrittenAscii) {
   EXPECT_EQ(u->at(5, 0), 1.5f);
   EXPECT_EQ(u->at(5, 2), -0.25f);
   EXPECT_EQ(mesh.cellData.find("p")->values, (std::vector<float>{1e-3f, -2.5e6f}));
-}
-
-TEST(VtuFixtures, ParaViewSaveData) {
-  // ParaView 5.x: version 1.0, UInt64 headers, zlib, appended raw, InformationKey children,
-  // FieldData TimeValue, Float64 points.
-  const mesh::HexMesh mesh = parseVtu(readWholeFile(dataPath("paraview_box.vtu")), "paraview_box.vtu");
-  ASSERT_EQ(mesh.nodeCount(), 27u);
-  ASSERT_EQ(mesh.cellCount(), 8u);
-  EXPECT_EQ(mesh.points[26], Vec3f(1.0f, 1.0f, 1.0f));
-  EXPECT_EQ(mesh.points[13], Vec3f(0.5f, 0.5f, 0.5f));
-  EXPECT_EQ(mesh.cells[7], (mesh::Hex{13, 14, 17, 16, 22, 23, 26, 25}));
-  const mesh::DataArray* u = mesh.pointData.find("U");
-  ASSERT_NE(u, nullptr);
-  // U = (y, -x, 0.5 z) at node 26 = (1, 1, 1).
-  EXPECT_EQ(u->at(26, 0), 1.0f);
-  EXPECT_EQ(u->at(26, 1), -1.0f);
-  EXPECT_EQ(u->at(26, 2), 0.5f);
-  EXPECT_EQ(u->sourceType, ScalarType::Float32);
-  EXPECT_EQ(mesh.cellData.find("vtkOriginalCellIds")->values[7], 7.0f);
-  EXPECT_EQ(mesh.pointData.find("TimeValue"), nullptr);
-}
-
-TEST(VtuFixtures, FoamToVtkXml) {
-  // foamToVTK: version 1.0, UInt64 headers, appended raw without compression, cellID/procID.
-  const mesh::HexMesh mesh = parseVtu(readWholeFile(dataPath("foam_internal.vtu")), "foam_internal.vtu");
-  ASSERT_EQ(mesh.nodeCount(), 12u);
-  ASSERT_EQ(mesh.cellCount(), 2u);
-  EXPECT_EQ(mesh.points[5], Vec3f(0.2f, 0.1f, 0.0f));
-  EXPECT_EQ(mesh.cells[0], (mesh::Hex{0, 1, 4, 3, 6, 7, 10, 9}));
-  EXPECT_EQ(mesh.cellData.find("cellID")->values, (std::vector<float>{0.0f, 1.0f}));
-  EXPECT_EQ(mesh.cellData.find("procID")->values, (std::vector<float>{0.0f, 0.0f}));
-  EXPECT_EQ(mesh.cellData.find("p")->values, (std::vector<float>{101325.0f, 101324.5f}));
-  EXPECT_EQ(mesh.pointData.find("U")->at(4, 0), 0.75f);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -34,7 +34,7 @@ case_dir=$work/cavity432       # the case name becomes the converters' file name
 cd "$case_dir"
 blockMesh >log.blockMesh
 icoFoam >log.icoFoam            # two steps: times 0.01 and 0.02 beside the hand-written 0
-foamToVTK -legacy -time 0 -no-boundary >log.foamToVTK.legacy          # legacy binary
+foamToVTK -legacy -time 0 -no-boundary -with-ids >log.foamToVTK.legacy  # legacy binary
 mv VTK VTK-legacy-binary
 foamToVTK -legacy -ascii -time 0 -no-boundary >log.foamToVTK.legacy-ascii
 mv VTK VTK-legacy-ascii

@@ -10,6 +10,7 @@ cell id i + 3 j + 6 k. Arrays (the formulas the tests check against):
   point "p"        Float64     x y + z
   cell  "cell_c"   Float64     cx + 2 cy + 3 cz at the cell centre (cx, cy, cz)
   cell  "cell_id"  Int32       the cell id
+  cell  "vtkOriginalCellIds"  vtkIdType  the cell id (as ParaView's filters add it)
   point "GlobalNodeIds"  Int64 (vtkTypeInt64Array)  5000000000 + node id (past 32 bits, as vrf's 64-bit ids)
   field "TimeValue"      Float64, 0.25 (dataset-level, as ParaView writes it; readers drop it)
 U's L2-norm range is computed before writing, as ParaView does to colour by magnitude, so the
@@ -19,7 +20,7 @@ writers emit the InformationKey (XML) and METADATA INFORMATION (legacy) blocks t
 import os
 import sys
 
-from vtkmodules.vtkCommonCore import (vtkDoubleArray, vtkFloatArray, vtkIntArray, vtkTypeInt64Array, vtkPoints,
+from vtkmodules.vtkCommonCore import (vtkDoubleArray, vtkFloatArray, vtkIdTypeArray, vtkIntArray, vtkTypeInt64Array, vtkPoints,
                                       vtkVersion)
 from vtkmodules.vtkCommonDataModel import VTK_HEXAHEDRON, VTK_VOXEL, vtkUnstructuredGrid
 from vtkmodules.vtkIOLegacy import vtkUnstructuredGridWriter
@@ -64,6 +65,7 @@ def box(cell_type=VTK_HEXAHEDRON, double_points=False):
     grid.GetPointData().AddArray(u)
     grid.GetPointData().SetVectors(u)
     grid.GetPointData().AddArray(p)
+    grid.GetPointData().SetScalars(p)  # legacy: SCALARS p double 1 + LOOKUP_TABLE
     grid.GetPointData().AddArray(ids)
     u.GetRange(-1)
     time = vtkDoubleArray()
@@ -74,6 +76,8 @@ def box(cell_type=VTK_HEXAHEDRON, double_points=False):
     c.SetName("cell_c")
     cell_ids = vtkIntArray()
     cell_ids.SetName("cell_id")
+    original = vtkIdTypeArray()
+    original.SetName("vtkOriginalCellIds")
     grid.Allocate(NX * NY * NZ)
     for k in range(NZ):
         for j in range(NY):
@@ -90,8 +94,10 @@ def box(cell_type=VTK_HEXAHEDRON, double_points=False):
                 x1, y1, z1 = node_xyz(i + 1, j + 1, k + 1)
                 c.InsertNextValue(0.5 * (x0 + x1) + 2 * 0.5 * (y0 + y1) + 3 * 0.5 * (z0 + z1))
                 cell_ids.InsertNextValue(i + NX * j + NX * NY * k)
+                original.InsertNextValue(i + NX * j + NX * NY * k)
     grid.GetCellData().AddArray(c)
     grid.GetCellData().AddArray(cell_ids)
+    grid.GetCellData().AddArray(original)
     return grid
 
 

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Writes the binary .vtu/.pvtu test files: the fixtures in tests/data/vtu/ that mimic real
-writers (ParaView "Save Data", foamToVTK, a split .pvtu) and the malformed files in tests/corpus/
+"""Writes the binary .vtu/.pvtu test files: the split .pvtu fixtures in tests/data/vtu/ and the
+malformed files in tests/corpus/
 (listed with their expected messages in tests/corpus/vtu.tsv). Run it from anywhere; the output is
 deterministic (zlib level 6), so re-running it leaves the committed files unchanged.
-hex_ascii.vtu is hand-written and not produced here."""
+hex_ascii.vtu is hand-written and not produced here; files written by VTK and OpenFOAM themselves
+are in tests/data/real/ and tests/data/openfoam/ (tests/data/real/make_fixtures.sh)."""
 
 import base64
 import os
@@ -79,98 +80,6 @@ def box_grid(nx, ny, nz, h):
 
 def flat(rows):
     return [v for row in rows for v in row]
-
-
-def paraview_box():
-    """ParaView 5.x "Save Data": zlib, UInt64 headers, appended raw, InformationKey children."""
-    points, cells = box_grid(2, 2, 2, 0.5)
-    a = Appended(header64=True, compressed=True)
-    time = a.add(pack("Float64", [0.5]))
-    p = a.add(pack("Float64", [x + y + z for x, y, z in points]))
-    u = a.add(pack("Float32", flat((y, -x, 0.5 * z) for x, y, z in points)))
-    ids = a.add(pack("Int64", list(range(len(cells)))))
-    pts = a.add(pack("Float64", flat(points)))
-    conn = a.add(pack("Int64", flat(cells)))
-    offs = a.add(pack("Int64", [8 * (c + 1) for c in range(len(cells))]))
-    types = a.add(pack("UInt8", [12] * len(cells)))
-    key = ('          <InformationKey name="L2_NORM_RANGE" location="vtkDataArray" length="2">\n'
-           '            <Value index="0">\n              0\n            </Value>\n'
-           '            <Value index="1">\n              1.7320508076\n            </Value>\n'
-           '          </InformationKey>\n')
-    xml = f'''<?xml version="1.0"?>
-<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64" compressor="vtkZLibDataCompressor">
-  <UnstructuredGrid>
-    <FieldData>
-      <DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="appended" RangeMin="0.5" RangeMax="0.5" offset="{time}"/>
-    </FieldData>
-    <Piece NumberOfPoints="{len(points)}" NumberOfCells="{len(cells)}">
-      <PointData Scalars="p" Vectors="U">
-        <DataArray type="Float64" Name="p" format="appended" RangeMin="0" RangeMax="3" offset="{p}"/>
-        <DataArray type="Float32" Name="U" NumberOfComponents="3" format="appended" RangeMin="0" RangeMax="1.5" offset="{u}">
-{key}        </DataArray>
-      </PointData>
-      <CellData>
-        <DataArray type="Int64" Name="vtkOriginalCellIds" format="appended" RangeMin="0" RangeMax="7" offset="{ids}"/>
-      </CellData>
-      <Points>
-        <DataArray type="Float64" Name="Points" NumberOfComponents="3" format="appended" RangeMin="0" RangeMax="1.7320508076" offset="{pts}">
-{key}        </DataArray>
-      </Points>
-      <Cells>
-        <DataArray type="Int64" Name="connectivity" format="appended" RangeMin="0" RangeMax="26" offset="{conn}"/>
-        <DataArray type="Int64" Name="offsets" format="appended" RangeMin="8" RangeMax="64" offset="{offs}"/>
-        <DataArray type="UInt8" Name="types" format="appended" RangeMin="12" RangeMax="12" offset="{types}"/>
-      </Cells>
-    </Piece>
-  </UnstructuredGrid>
-'''
-    write(os.path.join(HERE, "paraview_box.vtu"), xml.encode() + a.section() + b"</VTKFile>\n")
-
-
-def foam_internal():
-    """foamToVTK (OpenFOAM v2xxx): single quotes, UInt64 headers, appended raw, no compression."""
-    points, cells = box_grid(2, 1, 1, 0.1)
-    a = Appended(header64=True)
-    time = a.add(pack("Float32", [0.25]))
-    pts = a.add(pack("Float32", flat(points)))
-    conn = a.add(pack("Int64", flat(cells)))
-    offs = a.add(pack("Int64", [8, 16]))
-    types = a.add(pack("UInt8", [12, 12]))
-    cell_id = a.add(pack("Int32", [0, 1]))
-    proc_id = a.add(pack("Int32", [0, 0]))
-    cp = a.add(pack("Float32", [101325.0, 101324.5]))
-    cu = a.add(pack("Float32", [1.0, 0.0, 0.0, 2.0, 0.0, 0.0]))
-    pp = a.add(pack("Float32", [101325.0 - 0.05 * n for n in range(len(points))]))
-    pu = a.add(pack("Float32", flat((0.25 * (n - 1), 0.0, -0.5) for n in range(len(points)))))
-    xml = f'''<?xml version='1.0'?>
-<VTKFile type='UnstructuredGrid' version='1.0' byte_order='LittleEndian' header_type='UInt64'>
-<UnstructuredGrid>
-<FieldData>
-<DataArray type='Float32' Name='TimeValue' NumberOfTuples='1' format='appended' offset='{time}' />
-</FieldData>
-<Piece NumberOfPoints='{len(points)}' NumberOfCells='{len(cells)}'>
-<Points>
-<DataArray type='Float32' Name='Points' NumberOfComponents='3' format='appended' offset='{pts}' />
-</Points>
-<Cells>
-<DataArray type='Int64' Name='connectivity' format='appended' offset='{conn}' />
-<DataArray type='Int64' Name='offsets' format='appended' offset='{offs}' />
-<DataArray type='UInt8' Name='types' format='appended' offset='{types}' />
-</Cells>
-<CellData>
-<DataArray type='Int32' Name='cellID' format='appended' offset='{cell_id}' />
-<DataArray type='Int32' Name='procID' format='appended' offset='{proc_id}' />
-<DataArray type='Float32' Name='p' format='appended' offset='{cp}' />
-<DataArray type='Float32' Name='U' NumberOfComponents='3' format='appended' offset='{cu}' />
-</CellData>
-<PointData>
-<DataArray type='Float32' Name='p' format='appended' offset='{pp}' />
-<DataArray type='Float32' Name='U' NumberOfComponents='3' format='appended' offset='{pu}' />
-</PointData>
-</Piece>
-</UnstructuredGrid>
-'''
-    write(os.path.join(HERE, "foam_internal.vtu"), xml.encode() + a.section() + b"</VTKFile>\n")
 
 
 def piece_xml(points, cells, point_arrays, cell_arrays, appended=None, ascii=False):
@@ -339,7 +248,5 @@ def corpus():
 
 
 if __name__ == "__main__":
-    paraview_box()
-    foam_internal()
     pvtu_fixtures()
     corpus()
