@@ -546,16 +546,63 @@ TEST(VtuReaderErrors, BadZlibBlockIsAnInputError) {
   EXPECT_EQ(message.find('\n'), std::string::npos);
 }
 
+/// Same nodes, cells, ids and arrays (names, components, source types, values), bit for bit.
+void expectSameMesh(const mesh::HexMesh& actual, const mesh::HexMesh& expected) {
+  EXPECT_EQ(actual.points, expected.points);
+  EXPECT_EQ(actual.cells, expected.cells);
+  EXPECT_EQ(actual.globalNodeIds, expected.globalNodeIds);
+  for (const auto& [got, want] : {std::pair{&actual.pointData, &expected.pointData},
+                                  std::pair{&actual.cellData, &expected.cellData}}) {
+    ASSERT_EQ(got->size(), want->size());
+    for (std::size_t a = 0; a < want->size(); ++a) {
+      const mesh::DataArray& g = got->arrays()[a];
+      const mesh::DataArray& w = want->arrays()[a];
+      EXPECT_EQ(g.name, w.name);
+      EXPECT_EQ(g.components, w.components) << w.name;
+      EXPECT_EQ(g.sourceType, w.sourceType) << w.name;
+      EXPECT_EQ(g.values, w.values) << w.name;
+    }
+  }
+}
+
 TEST(VtuReaderErrors, EveryTruncationFailsCleanly) {
-  // Cutting a valid file anywhere must give an InputError (or, rarely, a valid mesh), never a crash.
-  for (Format format : {Format::Binary, Format::AppendedRaw, Format::AppendedBase64}) {
-    const std::string text = encodeBox({format, true, true});
-    for (std::size_t cut = 0; cut < text.size(); cut += 7) {
-      try {
-        parseVtu(std::string_view(text).substr(0, cut), "cut.vtu");
-      } catch (const InputError& error) {
-        EXPECT_EQ(std::string(error.what()).rfind("cut.vtu: ", 0), 0u) << error.what();
+  // Cutting a valid file anywhere gives a one-line InputError naming the file, except where every
+  // byte of data is still there; such a cut must load the uncut mesh. For inline data that means
+  // the whole document ("</VTKFile>" kept, only the trailing newline cut). Appended data is read
+  // by offset, as VTK's own reader does, without parsing past <AppendedData>: a cut that keeps the
+  // payload and loses only its closing tags loads too (base64's '=' padding holds no data and
+  // may go as well), one byte less of payload does not.
+  for (Format format : {Format::Ascii, Format::Binary, Format::BinaryOneChunk, Format::AppendedRaw,
+                        Format::AppendedBase64}) {
+    for (bool compressed : {false, true}) {
+      if (format == Format::Ascii && compressed) continue;
+      SCOPED_TRACE(formatName(format) + (compressed ? " zlib" : ""));
+      const std::string text = encodeBox({format, compressed, true});
+      const mesh::HexMesh whole = parseVtu(text, "whole.vtu");
+      expectBox(whole);
+      const std::string closing = "</VTKFile>";
+      const std::size_t documentEnd = text.rfind(closing) + closing.size();
+      ASSERT_EQ(text.substr(documentEnd), "\n");
+      const bool appended = format == Format::AppendedRaw || format == Format::AppendedBase64;
+      // The encoder ends the payload with "\n</AppendedData>".
+      std::size_t dataEnd = appended ? text.rfind("\n</AppendedData>") : documentEnd;
+      ASSERT_NE(dataEnd, std::string::npos);
+      if (format == Format::AppendedBase64)
+        while (text[dataEnd - 1] == '=') --dataEnd;
+      std::size_t loaded = 0;
+      for (std::size_t cut = 0; cut < text.size(); ++cut) {
+        const bool mayLoad = cut >= dataEnd;
+        try {
+          const mesh::HexMesh mesh = parseVtu(std::string_view(text).substr(0, cut), "cut.vtu");
+          ++loaded;
+          EXPECT_TRUE(mayLoad) << "a cut at byte " << cut << " of " << text.size() << " loaded";
+          expectSameMesh(mesh, whole);
+        } catch (const InputError& error) {
+          EXPECT_EQ(std::string(error.what()).rfind("cut.vtu: ", 0), 0u) << "cut " << cut << ": " << error.what();
+          EXPECT_EQ(std::string(error.what()).find('\n'), std::string::npos) << "cut " << cut;
+        }
       }
+      EXPECT_EQ(loaded, text.size() - dataEnd) << "every cut that keeps all the data loads";
     }
   }
 }
