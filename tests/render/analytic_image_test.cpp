@@ -106,16 +106,22 @@ struct ImageError {
   int ambiguous = 0;  ///< Pixels with a lattice point within round-off of the chord's end (skipped).
 };
 
-ImageError compareWithBeerLambert(const CameraDesc& desc, int width, int height) {
-  const mesh::HexMesh m = jitteredBox();
+/// The uniform medium on `m` rendered at the mesh's default step, which `step` receives.
+image::Image renderUniform(const mesh::HexMesh& m, const CameraDesc& desc, int width, int height, double& step) {
   const auto traversal = accel::makeCellTraversal(m);
   const SceneDesc scene = uniformScene();
   const PreparedField field = prepareField(m, scene, "test");
   RenderParameters p = resolveParameters(scene, field);  // the mesh's default step
   p.earlyTermination = 1.0;  // integrate every ray to the end
+  step = p.step;
   const VolumeRenderer renderer(field, *traversal, p);
   FrameStats stats;
-  const image::Image img = renderer.render(Camera(desc, width, height), stats);
+  return renderer.render(Camera(desc, width, height), stats);
+}
+
+ImageError compareWithBeerLambert(const CameraDesc& desc, int width, int height) {
+  double step = 0.0;
+  const image::Image img = renderUniform(jitteredBox(), desc, width, height, step);
   const double sigma = -std::log(1.0 - kOpacity) / kUnitDistance;
   ImageError e;
   for (int y = 0; y < height; ++y)
@@ -123,7 +129,7 @@ ImageError compareWithBeerLambert(const CameraDesc& desc, int width, int height)
       const Chord chord = chordThroughBox(pixelRay(desc, width, height, x, y));
       const double length = std::max(0.0, chord.exit - chord.enter);
       bool ambiguous = false;
-      const bool sampled = length > 0.0 && holdsLatticePoint(chord, p.step, ambiguous);
+      const bool sampled = length > 0.0 && holdsLatticePoint(chord, step, ambiguous);
       if (ambiguous) {
         ++e.ambiguous;
         continue;
@@ -169,6 +175,82 @@ TEST(AnalyticImage, PerspectiveBoxIsBeerLambertAtEveryPixel) {
   EXPECT_LE(e.alpha, kBeerLambertImageBound) << "colour error " << e.colour << ", " << e.grazing
                                              << " grazing and " << e.ambiguous << " ambiguous pixels";
   EXPECT_LE(e.colour, kBeerLambertImageBound);
+}
+
+// The ball: gen's cubed-sphere ball (radius 2, hill flow's domain) has its boundary nodes on the
+// sphere and bilinear faces between them, so its chord is known only up to the facets. Every
+// point of a boundary face is a convex combination of its corners, so it lies in the half-space
+// x·d >= R·cos(a) of the face's corner directions (d their normalised mean, a the largest angle
+// from d to a corner): the mesh lies between the spheres of radius R_in = R·min cos(a) and R,
+// and a pixel's alpha between the Beer–Lambert values of the two chords.
+constexpr double kBallRadius = 2.0;
+
+/// Chord of the ray through the sphere |x| = radius about the origin (0 when it misses).
+double chordThroughSphere(const Ray& ray, double radius) {
+  const double b = ray.origin.dot(ray.direction);
+  const double disc = b * b - (ray.origin.squaredNorm() - radius * radius);
+  if (disc <= 0.0) return 0.0;
+  const double root = std::sqrt(disc);
+  return std::max(0.0, -b + root) - std::max(0.0, -b - root);
+}
+
+/// R·min over boundary faces of cos(largest angle from the face's mean direction to a corner).
+double innerRadiusOfFacets(const mesh::HexMesh& m) {
+  constexpr int kFaces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  double smallest = 1.0;
+  int boundaryFaces = 0;
+  for (const mesh::Hex& cell : m.cells)
+    for (const auto& face : kFaces) {
+      Vec3d corners[4], mean = Vec3d::Zero();
+      bool onSphere = true;
+      for (int k = 0; k < 4; ++k) {
+        corners[k] = m.points[cell[static_cast<std::size_t>(face[k])]].cast<double>();
+        onSphere = onSphere && std::abs(corners[k].norm() - kBallRadius) <= 1e-6 * kBallRadius;
+        mean += corners[k].normalized();
+      }
+      if (!onSphere) continue;
+      ++boundaryFaces;
+      for (const Vec3d& c : corners) smallest = std::min(smallest, c.normalized().dot(mean.normalized()));
+    }
+  EXPECT_GT(boundaryFaces, 6 * 6 * 6 - 1);  // 6 patches of n x n faces, n = 6
+  return kBallRadius * smallest * (1.0 - 1e-6);  // float node positions
+}
+
+TEST(AnalyticImage, PerspectiveBallIsBeerLambertBetweenTheInscribedAndTheCircumscribedSphere) {
+  gen::GenerateOptions g;
+  g.flow = "hill";
+  g.resolution = std::array<int, 3>{6, 6, 4};
+  const mesh::HexMesh m = gen::generateMesh(g);
+  const double inner = innerRadiusOfFacets(m);
+  ASSERT_GT(inner, 0.95 * kBallRadius);
+  CameraDesc d;
+  d.position = {1.5, -6.5, 2.5};
+  d.viewAngle = 42.0;
+  const int width = 64, height = 64;
+  double step = 0.0;
+  const image::Image img = renderUniform(m, d, width, height, step);
+  const double sigma = -std::log(1.0 - kOpacity) / kUnitDistance;
+  int covered = 0;
+  double widestBand = 0.0;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const Ray ray = pixelRay(d, width, height, x, y);
+      const double lower = chordThroughSphere(ray, inner), upper = chordThroughSphere(ray, kBallRadius);
+      // A ray through the mesh for less than a step may hold no lattice point (stretch_segments.h).
+      const double lo = lower > step ? 1.0 - std::exp(-sigma * lower) : 0.0;
+      const double hi = 1.0 - std::exp(-sigma * upper);
+      covered += lower > 0.0;
+      widestBand = std::max(widestBand, hi - lo);
+      const double alpha = img.at(x, y, 3);
+      EXPECT_GE(alpha, lo - kBeerLambertImageBound) << "pixel " << x << ", " << y;
+      EXPECT_LE(alpha, hi + kBeerLambertImageBound) << "pixel " << x << ", " << y;
+      for (int c = 0; c < 3; ++c)  // colour is c·alpha wherever alpha is
+        EXPECT_NEAR(img.at(x, y, c), kColour[c] * alpha, 2 * kBeerLambertImageBound) << "pixel " << x << ", " << y;
+    }
+  EXPECT_GT(covered, width * height / 4);
+  // Measured: R_in = 1.9612 (R = 2); the band is widest (0.40) on the silhouette, where the
+  // inscribed sphere's chord is 0 and the circumscribed one's is not.
+  EXPECT_LT(widestBand, 0.45);
 }
 
 }  // namespace
