@@ -6,9 +6,11 @@
 /// (stretch_segments.h) and composited front to back with early termination
 /// (segment_compositor.h); the background is applied once at the end (vrf-model.md §3.3).
 ///
-/// A segment's opacity is 1 - exp(-sigma·length): per unit length, so the image does not depend
-/// on the step, and a uniform medium gives Beer–Lambert exactly. Which cell evaluates a sample
-/// never changes its t, so tiles, threads and ranks cannot introduce seams.
+/// A segment's opacity is 1 - exp(-sigma·length): per unit length, so a uniform medium gives
+/// Beer–Lambert exactly at any step and the image converges as the step shrinks; a field that
+/// varies within a step still depends on it (default vs half step: up to 0.19, RMSE 0.011, see
+/// tests/render/step_independence_test.cpp). Which cell evaluates a sample never changes its t,
+/// so tiles, threads and ranks cannot introduce seams.
 
 #include <functional>
 #include <optional>
