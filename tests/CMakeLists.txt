@@ -20,8 +20,16 @@ foreach(source IN LISTS test_sources)
   if(source MATCHES "/tests/app/")
     add_dependencies(${test_name} vrf)  # CLI tests run the executable
   endif()
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 120
-                       PROPERTIES ENVIRONMENT "VRF_TEST_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
+  if(test_name STREQUAL "distributed_render_test")
+    # Each case runs mpirun with up to 8 ranks oversubscribed on the machine's cores: alone, so
+    # that a loaded runner cannot stretch it past its timeout.
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 120
+                         PROPERTIES ENVIRONMENT "VRF_TEST_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}"
+                                    RUN_SERIAL TRUE PROCESSORS 8 LABELS mpi)
+  else()
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 120
+                         PROPERTIES ENVIRONMENT "VRF_TEST_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
+  endif()
 endforeach()
 
 add_executable(mpi_binary_swap ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_binary_swap_main.cpp)

@@ -123,20 +123,40 @@ std::vector<std::byte> packCells(const Share& share, const std::vector<ArrayLayo
         slot[n] = static_cast<std::uint32_t>(nodes.size());
         nodes.push_back(n);
       }
+  // Bulk copies into a writer sized up front: one put per node or corner (millions of them for a
+  // large share) each grew the buffer.
+  std::size_t bytes = 2 * sizeof(std::uint64_t) + nodes.size() * (sizeof(std::int64_t) + 3 * sizeof(float)) +
+                      cells.size() * sizeof(mesh::Hex);
+  for (const ArrayLayout& a : layout) bytes += nodes.size() * static_cast<std::size_t>(a.components) * sizeof(float);
   BinaryWriter w;
+  w.reserve(bytes);
   w.put<std::uint64_t>(cells.size());
   w.put<std::uint64_t>(nodes.size());
-  for (const std::uint32_t n : nodes) w.put<std::int64_t>(share.hasIds ? m.globalNodeIds[n] : 0);
-  for (const std::uint32_t n : nodes) w.putSpan(std::span<const float>(m.points[n].data(), 3));
+  {
+    std::vector<std::int64_t> ids(nodes.size(), 0);
+    if (share.hasIds)
+      for (std::size_t i = 0; i < nodes.size(); ++i) ids[i] = m.globalNodeIds[nodes[i]];
+    w.putSpan(std::span<const std::int64_t>(ids));
+  }
+  {
+    std::vector<float> xyz(3 * nodes.size());
+    for (std::size_t i = 0; i < nodes.size(); ++i) std::copy_n(m.points[nodes[i]].data(), 3, xyz.data() + 3 * i);
+    w.putSpan(std::span<const float>(xyz));
+  }
   for (const ArrayLayout& a : layout) {
     const mesh::DataArray* array = m.pointData.find(a.name);
     if (array == nullptr || array->components != a.components)
       throw InternalError("domain loading: point array '" + a.name + "' missing on a rank with cells");
     const auto comps = static_cast<std::size_t>(a.components);
-    for (const std::uint32_t n : nodes) w.putSpan(std::span<const float>(array->values.data() + n * comps, comps));
+    std::vector<float> values(comps * nodes.size());
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      std::copy_n(array->values.data() + nodes[i] * comps, comps, values.data() + comps * i);
+    w.putSpan(std::span<const float>(values));
   }
-  for (const std::uint32_t c : cells)
-    for (const mesh::NodeId n : m.cells[c]) w.put<std::uint32_t>(slot[n]);
+  std::vector<std::uint32_t> corners(8 * cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    for (std::size_t k = 0; k < 8; ++k) corners[8 * i + k] = slot[m.cells[cells[i]][k]];
+  w.putSpan(std::span<const std::uint32_t>(corners));
   return w.take();
 }
 
@@ -150,8 +170,12 @@ mesh::HexMesh unpackCells(std::span<const std::byte> message, const std::vector<
   std::vector<std::int64_t> ids(nodes);
   r.getSpan(std::span<std::int64_t>(ids));
   if (byId) piece.globalNodeIds = std::move(ids);
-  piece.points.resize(nodes);
-  for (Vec3f& p : piece.points) r.getSpan(std::span<float>(p.data(), 3));
+  {
+    std::vector<float> xyz(3 * nodes);
+    r.getSpan(std::span<float>(xyz));
+    piece.points.resize(nodes);
+    for (std::size_t i = 0; i < nodes; ++i) piece.points[i] = Vec3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  }
   for (const ArrayLayout& a : layout) {
     mesh::DataArray array{a.name, a.components, {}, a.sourceType};
     array.values.resize(nodes * static_cast<std::size_t>(a.components));
@@ -159,10 +183,13 @@ mesh::HexMesh unpackCells(std::span<const std::byte> message, const std::vector<
     piece.pointData.add(std::move(array));
   }
   piece.cells.resize(cells);
-  for (mesh::Hex& cell : piece.cells)
-    for (mesh::NodeId& n : cell) {
-      n = r.get<std::uint32_t>();
+  std::vector<std::uint32_t> corners(8 * cells);
+  r.getSpan(std::span<std::uint32_t>(corners));
+  for (std::size_t c = 0; c < cells; ++c)
+    for (std::size_t k = 0; k < 8; ++k) {
+      const std::uint32_t n = corners[8 * c + k];
       if (n >= nodes) throw InternalError("domain loading: bad node index in the cell message from rank " + std::to_string(from));
+      piece.cells[c][k] = n;
     }
   r.expectEnd();
   return piece;

@@ -125,19 +125,44 @@ mesh::HexMesh Dataset::toMeshPart(std::uint64_t cellBegin, std::uint64_t cellEnd
   mesh::HexMesh mesh;
   const auto cells = static_cast<std::size_t>(cellEnd - cellBegin);
   std::vector<CellNodes> cellIds(cells);
-  std::vector<std::uint64_t> nodes;
-  nodes.reserve(cells * 2);
+  std::uint64_t lowest = UINT64_MAX, highest = 0;
   for (std::size_t c = 0; c < cells; ++c) {
     cellIds[c] = shape_->cell(cellBegin + c);
-    nodes.insert(nodes.end(), cellIds[c].begin(), cellIds[c].end());
+    for (const std::uint64_t id : cellIds[c]) {
+      lowest = std::min(lowest, id);
+      highest = std::max(highest, id);
+    }
   }
-  std::sort(nodes.begin(), nodes.end());
-  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-  fillNodes(nodes, mesh);
+  // The part's nodes in ascending global id. A cell range of a structured shape spans a narrow
+  // id range: then a table over it numbers the nodes in one pass (sorting the 8 ids of every cell
+  // and a binary search per corner cost seconds per million cells); a range wider than the
+  // corners themselves (a wrap-around) keeps the sort, so the table never outgrows them.
+  std::vector<std::uint64_t> nodes;
+  const std::uint64_t span = cells == 0 ? 0 : highest - lowest + 1;
   mesh.cells.resize(cells);
-  for (std::size_t c = 0; c < cells; ++c)
-    for (std::size_t k = 0; k < 8; ++k)
-      mesh.cells[c][k] = static_cast<mesh::NodeId>(std::lower_bound(nodes.begin(), nodes.end(), cellIds[c][k]) - nodes.begin());
+  if (span <= 8 * static_cast<std::uint64_t>(cells)) {
+    constexpr std::uint32_t kUnused = UINT32_MAX;
+    std::vector<std::uint32_t> local(static_cast<std::size_t>(span), kUnused);
+    for (const CellNodes& ids : cellIds)
+      for (const std::uint64_t id : ids) local[static_cast<std::size_t>(id - lowest)] = 0;
+    for (std::size_t i = 0; i < local.size(); ++i)
+      if (local[i] != kUnused) {
+        local[i] = static_cast<std::uint32_t>(nodes.size());
+        nodes.push_back(lowest + i);
+      }
+    for (std::size_t c = 0; c < cells; ++c)
+      for (std::size_t k = 0; k < 8; ++k) mesh.cells[c][k] = local[static_cast<std::size_t>(cellIds[c][k] - lowest)];
+  } else {
+    nodes.reserve(cells * 8);
+    for (const CellNodes& ids : cellIds) nodes.insert(nodes.end(), ids.begin(), ids.end());
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    for (std::size_t c = 0; c < cells; ++c)
+      for (std::size_t k = 0; k < 8; ++k)
+        mesh.cells[c][k] =
+            static_cast<mesh::NodeId>(std::lower_bound(nodes.begin(), nodes.end(), cellIds[c][k]) - nodes.begin());
+  }
+  fillNodes(nodes, mesh);
   mesh.globalNodeIds.assign(nodes.begin(), nodes.end());
   return mesh;
 }

@@ -1,5 +1,5 @@
 // `mpirun -np P vrf render` against the one-process render: the composited image must equal the
-// serial one within 1e-5 in float RGBA for P = 1, 2, 3, 4, 5, 8 (oversubscribed here), for the
+// serial one to a few float ulps in RGBA (kCompositingTolerance) for P = 1, 2, 3, 4, 5, 8 (oversubscribed here), for the
 // tensor and eigen models, perspective and orthographic cameras and an eye inside the mesh;
 // partitioned .pvtu input read piece by piece (with and without GlobalNodeIds) renders like the
 // single file; a corrupt piece ends every rank with the message printed once.
@@ -24,6 +24,14 @@
 namespace {
 
 namespace fs = std::filesystem;
+
+/// Largest |ΔRGBA| allowed between a P-rank and the one-process image. Measured (2026-12-17, every
+/// view and P = 2, 3, 4, 5, 8, the .pvtu cases, the timestep frames): at most 5.96e-8 = 2^-24, one
+/// float ulp of a channel in [0.5, 1); P = 1 and the .pvtu cases measured 0. A rank composites its
+/// partial rays and binary swap adds them in another order than one process's single sum, so
+/// float rounding may differ by an ulp or so per compositing step: 4x the measured maximum.
+constexpr double kCompositingTolerance = 2.5e-7;
+
 using vrf::test::runCommand;
 using vrf::test::runVrf;
 
@@ -125,9 +133,7 @@ TEST_P(DistributedRender, EqualsOneProcessImage) {
     const auto many = runMpi(ranks, sceneArguments(view, distributed));
     ASSERT_EQ(many.exitCode, 0) << many.err << many.out;
     EXPECT_GT(coverage(serial), 0.1);
-    const double difference = maxAbsDifference(distributed, serial);
-    std::fprintf(stderr, "MEASURE P=%d %s %.3g\n", ranks, view.name.c_str(), difference);
-    EXPECT_LE(difference, 1e-5);
+    EXPECT_LE(maxAbsDifference(distributed, serial), kCompositingTolerance);
   }
   fs::remove_all(dir);
 }
@@ -177,16 +183,13 @@ TEST_F(PartitionedInput, PiecesRenderLikeTheSingleFileForAnyRankCount) {
       // One process reading the .pvtu merges the pieces: the same mesh as the single file.
       const fs::path serialPieces = dir_ / (model + "_" + input + "_serial.exr");
       ASSERT_EQ(runVrf(renderArguments(dir_ / input, serialPieces, model)).exitCode, 0);
-      std::fprintf(stderr, "MEASURE serialpieces %s %s %.3g\n", model.c_str(), input.c_str(), maxAbsDifference(serialPieces, reference));
-      EXPECT_LE(maxAbsDifference(serialPieces, reference), 1e-5) << input;
+      EXPECT_LE(maxAbsDifference(serialPieces, reference), kCompositingTolerance) << input;
       for (const int ranks : {2, 4}) {
         SCOPED_TRACE(model + " " + input + " P = " + std::to_string(ranks));
         const fs::path out = dir_ / (model + "_" + input + "_" + std::to_string(ranks) + ".exr");
         const auto many = runMpi(ranks, renderArguments(dir_ / input, out, model));
         ASSERT_EQ(many.exitCode, 0) << many.err;
-        const double difference = maxAbsDifference(out, reference);
-        std::fprintf(stderr, "MEASURE pieces %s\n", (model + " " + input + " P=" + std::to_string(ranks) + " " + std::to_string(difference)).c_str());
-        EXPECT_LE(difference, 1e-5);
+        EXPECT_LE(maxAbsDifference(out, reference), kCompositingTolerance);
       }
     }
   }
@@ -203,7 +206,6 @@ TEST_F(PartitionedInput, CorruptPieceOnOneRankEndsEveryRankQuicklyWithOneMessage
   const auto start = std::chrono::steady_clock::now();
   const auto result = runMpi(4, renderArguments(dir_ / "bad.pvtu", dir_ / "bad.exr", "tensor"));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::fprintf(stderr, "MEASURE abort %.3f s\n", seconds);
   EXPECT_NE(result.exitCode, 0);
   const std::string all = result.err + result.out;
   // The failing rank's message, once (runWithMpi's "vrf: rank R: " form), before MPI_Abort
@@ -221,6 +223,8 @@ TEST_F(PartitionedInput, CorruptPieceOnOneRankEndsEveryRankQuicklyWithOneMessage
   }
   EXPECT_EQ(vrfLines, 1u) << all;
   EXPECT_FALSE(fs::exists(dir_ / "bad.exr"));
+  // Measured 2.1-3.0 s wall for the whole mpirun on 2 loaded cores (start-up included): MPI_Abort
+  // from the failing rank, not a timeout, ends the others.
   EXPECT_LT(seconds, 15.0);
 }
 
@@ -229,7 +233,7 @@ TEST_F(PartitionedInput, EarlyTerminationDiffersByAtMostTheResidualOpacity) {
   // image keeps light that one process drops, at most 1 - 0.995 per channel.
   ASSERT_EQ(runVrf(renderArguments(dir_ / "tv.vtu", dir_ / "et_serial.exr", "tensor", true)).exitCode, 0);
   ASSERT_EQ(runMpi(4, renderArguments(dir_ / "tv.vtu", dir_ / "et_mpi.exr", "tensor", true)).exitCode, 0);
-  EXPECT_LE(maxAbsDifference(dir_ / "et_mpi.exr", dir_ / "et_serial.exr"), 0.005 + 1e-5);
+  EXPECT_LE(maxAbsDifference(dir_ / "et_mpi.exr", dir_ / "et_serial.exr"), 0.005 + kCompositingTolerance);
 }
 
 TEST(DistributedRenderChecks, DepthAndSampleCountChannelsAreRefusedForSeveralRanks) {
@@ -281,9 +285,7 @@ TEST_F(PartitionedInput, TimestepSequenceEqualsOneProcessPerFrameAndBuildsTheTra
     const std::string suffix = "_000" + std::to_string(frame) + ".exr";
     const fs::path serial = dir_ / ("seq_serial" + suffix), distributed = dir_ / ("seq_mpi" + suffix);
     EXPECT_GT(coverage(serial), 0.1);
-    const double difference = maxAbsDifference(distributed, serial);
-    std::fprintf(stderr, "MEASURE timestep frame %d %.3g\n", frame, difference);
-    EXPECT_LE(difference, 1e-5);
+    EXPECT_LE(maxAbsDifference(distributed, serial), kCompositingTolerance);
     // The frames differ from each other: the sequence really changed the field.
     if (frame > 0) {
       EXPECT_GT(maxAbsDifference(serial, dir_ / "seq_serial_0000.exr"), 1e-3);
@@ -318,9 +320,9 @@ TEST(DistributedRenderMemory, PerRankPeakShrinksWithTheRankCount) {
   ASSERT_EQ(big4.size(), 4u);
   const double one = big1[0] - idle1[0];
   const double worst4 = *std::max_element(big4.begin(), big4.end()) - *std::max_element(idle4.begin(), idle4.end());
-  std::fprintf(stderr, "MEASURE memory idle1 %.1f MB idle4 %.1f MB big1 %.1f MB big4max %.1f MB ratio %.3f\n",
-               idle1[0] / 1e6, *std::max_element(idle4.begin(), idle4.end()) / 1e6, big1[0] / 1e6,
-               *std::max_element(big4.begin(), big4.end()) / 1e6, worst4 / one);
+  // Measured (200k cells, 8 pieces): idle 24.5 MB (P = 1) / 25.0 MB (P = 4), the mesh adds 48.5 MB
+  // to the one rank and at most 17.2 MB to any of four (0.355x, against an ideal 0.25x plus the
+  // ghost cells and the messages in flight). 0.6x leaves room for allocator and timing noise.
   EXPECT_GT(one, 30e6);  // the mesh, not the libraries, dominates the one-rank peak
   EXPECT_LT(worst4, 0.6 * one);
   fs::remove_all(dir);

@@ -32,6 +32,8 @@ class BinaryWriter {
   /// The length (64-bit), then the characters.
   void putString(const std::string& text);
 
+  /// Room for `bytes` in all, so that many puts do not reallocate.
+  void reserve(std::size_t bytes) { bytes_.reserve(bytes); }
   std::size_t size() const { return bytes_.size(); }
   /// The bytes written; the writer is empty afterwards.
   std::vector<std::byte> take() { return std::move(bytes_); }
