@@ -3,6 +3,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "vrf/gen/generator.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/parallel/binary_swap.h"
+#include "vrf/parallel/collective_failure.h"
 #include "vrf/parallel/compositing.h"
 #include "vrf/render/render_margins.h"
 #include "vrf/render/scene_input.h"
@@ -112,8 +114,19 @@ class DistributedFrameSource final : public FrameSource {
     distributed::LocalDomain domain =
         distributed::loadDomain(input, renderMarginRule(scene_.sampling.step), comm_);
     printWarnings(domain.warnings, options_);
-    // A timestep with the same geometry keeps the traversal: only the point data changes.
+    // A timestep keeps the traversal: only the point data changes. Its mesh must be the first
+    // one (as in one process); the same mesh gives every rank the same block and cells again, so
+    // a rank whose cells differ sees a different mesh, and the first such rank reports it.
     const bool geometryChanged = !domain_ || domain.mesh.cells != mesh_.cells || domain.mesh.points != mesh_.points;
+    std::exception_ptr failure;
+    if (domain_ && geometryChanged) {
+      try {
+        throwInputError(domain.source, "mesh", "differs from the first timestep's mesh (a sequence must share one mesh)");
+      } catch (...) {
+        failure = std::current_exception();
+      }
+    }
+    parallel::agreeOnFailure(comm_, failure);
     if (geometryChanged) {
       mesh_ = std::move(domain.mesh);
     } else {

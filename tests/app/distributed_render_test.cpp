@@ -298,6 +298,29 @@ TEST_F(PartitionedInput, TimestepSequenceEqualsOneProcessPerFrameAndBuildsTheTra
   EXPECT_EQ(readJson(dir_ / "seq_serial.json")["traversal_builds"], 1);
 }
 
+TEST_F(PartitionedInput, TimestepWithAnotherMeshIsRefusedOnceLikeInOneProcess) {
+  // Another jitter seed moves the interior nodes: the same cells on other points.
+  const fs::path moved = dir_ / "tv_seed2.vtu";
+  ASSERT_EQ(runVrf({"generate", "taylor-vortex", "--resolution", "6,40,10", "--jitter", "0.1", "--seed", "2", "-o",
+                    moved.string()})
+                .exitCode,
+            0);
+  std::vector<std::string> args = renderArguments(dir_ / "tv.vtu", dir_ / "moved.exr", "tensor");
+  args.insert(args.end(), {"--set", "input.timesteps=[" + nlohmann::json(moved.string()).dump() + "]"});
+  const auto one = runVrf(args);
+  EXPECT_EQ(one.exitCode, 1);
+  EXPECT_NE(one.err.find("tv_seed2.vtu: mesh: differs from the first timestep's mesh"), std::string::npos) << one.err;
+  const auto many = runMpi(2, args);
+  EXPECT_NE(many.exitCode, 0);
+  const std::string all = many.err + many.out;
+  std::size_t mentions = 0;
+  for (std::size_t at = all.find("differs from the first"); at != std::string::npos;
+       at = all.find("differs from the first", at + 1))
+    ++mentions;
+  EXPECT_EQ(mentions, 1u) << all;
+  EXPECT_NE(all.find("tv_seed2.vtu: mesh: differs from the first timestep's mesh"), std::string::npos) << all;
+}
+
 TEST(DistributedRenderMemory, PerRankPeakShrinksWithTheRankCount) {
   const fs::path dir = vrf::test::makeTempDirectory("distributed_memory");
   // The peak of a rank above that of the same job on a tiny mesh (libraries, MPI, thread pool).
