@@ -1,5 +1,4 @@
 #include "vrf/render/render_job.h"
-#include "vrf/render/work_budget.h"
 
 #include <unistd.h>
 
@@ -14,17 +13,19 @@
 #include <optional>
 #include <nlohmann/json.hpp>
 
+#include "frame_source.h"
+#include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
+#include "vrf/core/output_plan.h"
 #include "vrf/core/parallel.h"
+#include "vrf/core/process_memory.h"
 #include "vrf/core/version_config.h"
 #include "vrf/image/exr.h"
 #include "vrf/image/png.h"
-#include "vrf/parallel/compositing.h"
-#include "vrf/core/atomic_file.h"
-#include "vrf/core/output_plan.h"
 #include "vrf/io/mesh_files.h"
-#include "vrf/core/process_memory.h"
-#include "frame_source.h"
+#include "vrf/parallel/compositing.h"
+#include "vrf/render/scene_input.h"
+#include "vrf/render/work_budget.h"
 
 namespace vrf::render {
 namespace {

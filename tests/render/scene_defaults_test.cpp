@@ -99,11 +99,12 @@ TEST(SceneDefaults, EveryTabulatedKeyIsOneTheParserReads) {
   }
 }
 
-TEST(SceneDefaults, RendererParameterDefaultsAgreeWithTheScene) {
-  // RenderParameters repeats the optics defaults for renders built without a scene; they must
-  // be the scene's.
+TEST(SceneDefaults, ResolvedRendererParametersCarryTheSceneDefaults) {
+  // RenderParameters has no defaults of its own: every value comes from the scene through
+  // resolveParameters, so a default scene must resolve to the scene's defaults.
   const SceneDesc scene;
-  const RenderParameters p;
+  const PreparedField field;
+  const RenderParameters p = resolveParameters(scene, field);
   EXPECT_EQ(p.earlyTermination, scene.sampling.earlyTermination);
   EXPECT_EQ(p.albedo, Vec3d(scene.optics.albedo[0], scene.optics.albedo[1], scene.optics.albedo[2]));
   EXPECT_EQ(p.ambient, scene.optics.ambient);

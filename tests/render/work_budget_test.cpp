@@ -21,7 +21,7 @@ PreparedField box() {
 }
 
 std::string messageOf(double step, int width, int height) {
-  RenderParameters parameters;
+  RenderParameters parameters = resolveParameters(SceneDesc{}, box());
   parameters.step = step;
   try {
     checkWorkBudget(parameters, box(), width, height);
@@ -32,7 +32,7 @@ std::string messageOf(double step, int width, int height) {
 }
 
 TEST(WorkBudget, EstimateIsPixelsTimesDiagonalOverStep) {
-  RenderParameters parameters;
+  RenderParameters parameters = resolveParameters(SceneDesc{}, box());
   parameters.step = 0.5;
   // 13 / 0.5 = 26 steps, 27 lattice points per ray at most.
   EXPECT_EQ(estimatedSamplesPerFrame(parameters, box(), 32, 16), 32.0 * 16.0 * 27.0);
