@@ -1,12 +1,15 @@
 #include "vrf/render/render_margins.h"
 
+#include "vrf/core/tolerances.h"
+
 namespace vrf::render {
 
 distributed::DomainMargins renderMargins(double step, double maxCellDiagonal, const Bounds3f& meshBounds) {
-  // 1 % over, plus a rounding allowance relative to the mesh size: the boxes are float.
+  // A little over, plus a rounding allowance relative to the mesh size: the boxes are float
+  // (core/tolerances.h).
   const Vec3f extent = meshBounds.upper - meshBounds.lower;
-  const double core = 1.01 * step + 1e-5 * static_cast<double>(extent.maxCoeff());
-  return {core, core + 1.01 * maxCellDiagonal};
+  const double core = kMarginOverstep * step + kCoreMarginRoundingAllowance * static_cast<double>(extent.maxCoeff());
+  return {core, core + kMarginOverstep * maxCellDiagonal};
 }
 
 distributed::MarginRule renderMarginRule(double sceneStep) {

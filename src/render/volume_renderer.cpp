@@ -15,7 +15,7 @@
 #include "vrf/render/sample_shader.h"
 #include "vrf/render/segment_compositor.h"
 #include "vrf/render/stretch_segments.h"
-#include "vrf/render/tolerances.h"
+#include "vrf/core/tolerances.h"
 
 namespace vrf::render {
 

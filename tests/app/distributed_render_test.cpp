@@ -218,7 +218,9 @@ TEST_F(PartitionedInput, CorruptPieceOnOneRankEndsEveryRankQuicklyWithOneMessage
   for (std::string line; std::getline(lines, line);) {
     if (!line.starts_with("vrf: ")) continue;
     ++vrfLines;
-    EXPECT_TRUE(line.starts_with("vrf: rank 3: ")) << line;
+    // The one-line form of every error, with the failing rank at the end.
+    EXPECT_TRUE(line.starts_with("vrf: error: ")) << line;
+    EXPECT_TRUE(line.ends_with(" (rank 3)")) << line;
     EXPECT_NE(line.find("bad_3.vtu"), std::string::npos) << line;
   }
   EXPECT_EQ(vrfLines, 1u) << all;

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "vrf/accel/ray.h"
+#include "vrf/core/tolerances.h"
 #include "vrf/core/types.h"
 #include "vrf/mesh/hex_mesh.h"
 #include "vrf/mesh/hex_topology.h"
@@ -169,8 +170,8 @@ class CellGeometry {
   const Bounds3f& bounds() const { return bounds_; }
   /// Longest side of the bounds: the length scale of tolerances.
   double extent() const { return extent_; }
-  /// Tolerance on t for "the same point" along a ray near parameter t (rounding scale, ~1e-10 rel).
-  double tieTolerance(double t) const { return 1e-10 * (extent_ + std::abs(t)); }
+  /// Tolerance on t for "the same point" along a ray near parameter t (core/tolerances.h).
+  double tieTolerance(double t) const { return kTieTolerance * (extent_ + std::abs(t)); }
   /// Bytes of the data this object adds to the mesh.
   std::size_t memoryBytes() const { return triangleCodes_.size() * sizeof(triangleCodes_[0]); }
 

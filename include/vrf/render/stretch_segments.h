@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "vrf/render/sample_optics.h"
-#include "vrf/render/tolerances.h"
+#include "vrf/core/tolerances.h"
 
 namespace vrf::render {
 
