@@ -237,3 +237,28 @@ TEST(Gradient, SkipsInvertedCornersAndCountsOrphanNodes) {
 
 }  // namespace
 }  // namespace vrf::field
+
+// The weighting of the corner gradients (docs/model.md §2.5: weighted by the corner Jacobian
+// determinant), on a graded row of two cells where the corners disagree: cells [0,1] and [1,3]
+// in x (unit in y and z), u = (x^2, 0, 0). At the shared nodes x = 1 the corner gradients are
+// du/dx = (1 - 0) / 1 = 1 and (9 - 1) / 2 = 4, with determinants 1 and 2, so the nodal value is
+// (1·1 + 4·2) / 3 = 3 (an unweighted mean would give 2.5; the exact derivative is 2).
+namespace vrf::field {
+namespace {
+
+TEST(GradientWeights, CornerGradientsAreWeightedByTheirJacobian) {
+  mesh::HexMesh m = structuredMesh(2, 1, 1, [](double s, double t, double w) { return Vec3d(s + 2.0 * s * s, t, w); });
+  addVelocity(m, [](const Vec3d& x) { return Vec3d(x.x() * x.x(), 0.0, 0.0); });
+  const GradientResult result = computeNodalGradient(m, *m.pointData.find("velocity"));
+  int shared = 0;
+  for (std::size_t n = 0; n < m.nodeCount(); ++n) {
+    if (m.points[n].x() != 1.0f) continue;
+    ++shared;
+    EXPECT_NEAR(result.gradient.values[n * 9 + 0], 3.0, 1e-6) << "node " << n;
+    for (std::size_t k = 1; k < 9; ++k) EXPECT_NEAR(result.gradient.values[n * 9 + k], 0.0, 1e-6) << "node " << n;
+  }
+  EXPECT_EQ(shared, 4);
+}
+
+}  // namespace
+}  // namespace vrf::field

@@ -89,3 +89,44 @@ TEST(SegmentCompositor, InfiniteExtinctionIsOpaqueAndAReversedSegmentIsTranspare
 
 }  // namespace
 }  // namespace vrf::render
+
+// Edge cases the tests above do not reach: an opacity that lands exactly on the early-termination
+// or depth threshold (docs/model.md §3.3: the ray stops when A >= early_termination; depth is the
+// t at which A first reaches depth_threshold), and a segment so thin that 1 - exp(-sigma L)
+// would lose most of its digits to cancellation (alpha = sigma L - (sigma L)^2 / 2 + ...).
+namespace vrf::render {
+namespace {
+
+TEST(SegmentCompositorThresholds, OpacityExactlyAtTheEarlyTerminationStopsTheRay) {
+  SegmentCompositor compositor(0.75, 2.0);
+  SampleOptics half;
+  half.paperAlpha = 0.5;
+  EXPECT_TRUE(compositor.composite(half, 0.5, 0.0, 1.0));   // A = 0.5
+  EXPECT_FALSE(compositor.composite(half, 1.5, 1.0, 2.0));  // A = 0.75 exactly: opaque enough
+  EXPECT_EQ(compositor.alpha(), 0.75);
+}
+
+TEST(SegmentCompositorThresholds, OpacityExactlyAtTheDepthThresholdRecordsTheDepth) {
+  SegmentCompositor compositor(1.0, 0.75);
+  SampleOptics half;
+  half.paperAlpha = 0.5;
+  compositor.composite(half, 0.5, 0.0, 1.0);   // A = 0.5
+  compositor.composite(half, 1.5, 1.0, 2.0);   // A = 0.75 exactly: reaches the threshold here
+  compositor.composite(half, 2.5, 2.0, 3.0);   // A = 0.875
+  EXPECT_EQ(compositor.depth(), 1.5);
+}
+
+TEST(SegmentCompositorThresholds, ThinFaintSegmentKeepsItsOpacityDigits) {
+  SegmentCompositor compositor(1.0, 2.0);
+  SampleOptics faint;
+  faint.sigma = 1e-3;
+  faint.color = Vec3d::Ones();
+  compositor.composite(faint, 0.5e-9, 0.0, 1e-9);  // sigma L = 1e-12
+  const double expected = 1e-12 - 0.5e-24;        // the series to well below double precision
+  // The colour carries the segment's alpha itself (alpha() = 1 - transmittance has lost the
+  // digits already, whichever formula made them).
+  EXPECT_NEAR(compositor.color().x(), expected, 1e-12 * 1e-9);
+}
+
+}  // namespace
+}  // namespace vrf::render
