@@ -272,7 +272,8 @@ for e in entries:
                 failed = ""
                 if state == "fail":
                     with open(os.path.join(logs, f"{e['id']}-test.log")) as f:
-                        names = re.findall(r"^\s*\d+ - (\S+) \(", f.read(), re.M)
+                        summary = f.read().partition("The following tests FAILED:")[2]
+                    names = re.findall(r"^\s*\d+ - (\S+)", summary, re.M)
                     failed = f"{len(names)} failed, first {names[0]}" if names else "ctest failed"
                 detail = f"{len(e['numbers'])} tests" + (f", {failed}" if failed else "")
         finally:

@@ -197,3 +197,35 @@ TEST_F(PartitionedInput, EarlyTerminationDiffersByAtMostTheResidualOpacity) {
 }
 
 }  // namespace
+
+// The background goes on once, after compositing: premultiplied rank images composite without
+// it, rank 0 puts it under the result. A coloured background (the views above use black, where
+// applying it twice changes nothing) must come out as in the one-process image, and a pixel no
+// ray reaches must be exactly the scene's background colour.
+namespace {
+
+TEST(DistributedBackground, AppliedOnceAfterCompositing) {
+  const fs::path dir = vrf::test::makeTempDirectory("distributed_background");
+  const View view{"background", {"model=\"tensor\"", "camera.projection=\"orthographic\"",
+                                 "optics.background=[0.25,0.5,0.75]"}};
+  const fs::path serial = dir / "serial.exr", distributed = dir / "mpi.exr";
+  const auto one = runVrf(sceneArguments(view, serial));
+  ASSERT_EQ(one.exitCode, 0) << one.err;
+  const auto many = runMpi(3, sceneArguments(view, distributed));
+  ASSERT_EQ(many.exitCode, 0) << many.err << many.out;
+  EXPECT_LE(maxAbsDifference(distributed, serial), 1e-5);
+  const vrf::image::Image image = vrf::image::readExr(distributed);
+  int empty = 0;
+  for (int py = 0; py < image.height(); ++py)
+    for (int px = 0; px < image.width(); ++px) {
+      if (image.at(px, py, 3) != 0.0f) continue;
+      ++empty;
+      EXPECT_EQ(image.at(px, py, 0), 0.25f);
+      EXPECT_EQ(image.at(px, py, 1), 0.5f);
+      EXPECT_EQ(image.at(px, py, 2), 0.75f);
+    }
+  EXPECT_GT(empty, 0) << "no background pixel in view";
+  fs::remove_all(dir);
+}
+
+}  // namespace
