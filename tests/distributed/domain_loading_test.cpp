@@ -109,3 +109,45 @@ TEST(DomainPartitionFailure, AMissingFileIsReportedByTheLowestFailingRankOnly) {
 }
 
 }  // namespace
+
+// The core margin (domain_loading.h: the core cells overlap block B grown by the core margin,
+// and exactly their nodes are trusted), with a margin wide enough that a ring of cells lies
+// outside B but inside the grown box: those cells' nodes must be trusted too.
+namespace {
+
+bool overlaps(const Bounds3f& a, const Bounds3f& b) {
+  for (int axis = 0; axis < 3; ++axis)
+    if (a.upper[axis] < b.lower[axis] || b.upper[axis] < a.lower[axis]) return false;
+  return true;
+}
+
+TEST(DomainCoreMargin, TrustedNodesAreTheNodesOfTheCellsWithinTheCoreMarginOfTheBlock) {
+  const render::SceneDesc scene = jitteredScene("tensor");
+  const auto coreOf = [](const Bounds3f& bounds) { return 0.1 * static_cast<double>((bounds.upper - bounds.lower).maxCoeff()); };
+  const distributed::MarginRule rule = [&](const distributed::WholeMeshFacts& facts) {
+    const double core = coreOf(facts.bounds);
+    return distributed::DomainMargins{core, 2.0 * core};
+  };
+  std::atomic<std::uint64_t> ringCells{0};
+  parallel::LocalGroup::run(2, [&](parallel::Communicator& comm) {
+    const distributed::LocalDomain domain = distributed::loadDomain(sourceOf(scene.input), rule, comm);
+    const Bounds3f block = domain.decomposition->boxes()[static_cast<std::size_t>(comm.rank())];
+    Bounds3f grown = block;
+    const auto margin = static_cast<float>(coreOf(domain.bounds));
+    grown.lower.array() -= margin;
+    grown.upper.array() += margin;
+    std::vector<std::uint8_t> expected(domain.mesh.nodeCount(), 0);
+    std::uint64_t ring = 0;
+    for (const mesh::Hex& cell : domain.mesh.cells) {
+      const Bounds3f b = mesh::cellBounds(domain.mesh, cell);
+      if (!overlaps(b, grown)) continue;
+      if (!overlaps(b, block)) ++ring;
+      for (const mesh::NodeId n : cell) expected[n] = 1;
+    }
+    ringCells += ring;
+    EXPECT_EQ(domain.trustedNodes, expected) << "rank " << comm.rank();
+  });
+  EXPECT_GT(ringCells.load(), 0u);  // the margin reaches cells outside the blocks
+}
+
+}  // namespace
