@@ -186,7 +186,8 @@ def run_tests(numbers, log_name):
         return "none"
     command = ["ctest", "--test-dir", build, "-j", str(args.jobs), "--timeout", str(args.timeout),
                "--output-on-failure", "-I", "0,0,0," + ",".join(map(str, numbers))]
-    rc = run(command, log_name, timeout=args.timeout + 60)
+    # ctest's --timeout bounds each test; this bounds the whole run (a hung ctest itself).
+    rc = run(command, log_name, timeout=args.timeout * len(numbers) + 60)
     if rc is None:
         return "timeout"
     if rc == 0:
