@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite: set up, build Release and run every test (ctest, MPI tests included);
-# rebuild the input-parsing, image and geometry tests under AddressSanitizer + UBSan and run them;
+# rebuild every module's tests under AddressSanitizer + UBSan and run them;
 # build the libFuzzer targets (clang) and run each for a bounded time over the malformed corpus.
 # Usage: tools/test.sh [--quick]   (--quick: the Release tests only)
 set -euo pipefail
@@ -13,24 +13,28 @@ ctest --preset release
 
 [ "$quick" -eq 1 ] && exit 0
 
-# Sanitizers: the code that parses untrusted input (readers, the malformed-file corpus, the CLI on
-# every corpus file), the image codecs and the geometry kernels, rebuilt with ASan + UBSan.
+# Sanitizers: every module's tests (readers, the malformed-file corpus, the CLI on every corpus
+# file, the scene and camera-file parsers, the image codecs, the geometry kernels, the field,
+# orientation, parallel, distributed and render code), rebuilt with ASan + UBSan. Left to the
+# Release run: the CLI tests that start vrf under mpirun (Open MPI's runtime is reported as
+# leaking by LeakSanitizer); the same loading, exchange and compositing code runs under the
+# sanitizers in process (domain_loading_test, cell_exchange_test, binary_swap_test, ...).
 cmake --preset asan >/dev/null
 asan_tests=()
-# The distributed-render CLI test is left to the Release run: it starts vrf under mpirun, whose
-# runtime LeakSanitizer reports as leaking; the same loading code (cell packing, node merging)
-# runs under the sanitizers in-process through domain_partition_test.
-for f in tests/io/*_test.cpp tests/mesh/*_test.cpp tests/image/*_test.cpp tests/app/*_test.cpp tests/accel/*_test.cpp \
-         tests/render/domain_partition_test.cpp; do
-  [ "$(basename "$f" .cpp)" = distributed_render_test ] && continue
+for f in tests/*/*_test.cpp; do
+  case "$(basename "$f" .cpp)" in
+    distributed_render_test | hybrid_determinism_test) continue ;;
+  esac
   asan_tests+=("$(basename "$f" .cpp)")
 done
+[ ${#asan_tests[@]} -ge 60 ] || { echo "asan: only ${#asan_tests[@]} test programs found"; exit 1; }
 cmake --build --preset asan -j "$(nproc)" --target vrf "${asan_tests[@]}"
 for t in "${asan_tests[@]}"; do
   echo "asan: $t"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "build/asan/tests/$t" --gtest_brief=1
 done
+echo "asan: ${#asan_tests[@]} test programs passed"
 
 # Fuzzing: each target runs for FUZZ_SECONDS over a copy of its seeds. A copy that fails stops
 # the run (a silent `|| true` once fuzzed an empty corpus), and every target must execute at
@@ -52,7 +56,11 @@ for target in "${fuzz_targets[@]}"; do
       # Files only: tests/corpus/vtu_pieces/ is a folder of pieces, copied file by file.
       find tests/corpus tests/data -type f \( -name '*.vtk' -o -name '*.vtu' -o -name '*.pvtu' \) \
         -exec cp {} "$work"/ \; ;;
-    exr_fuzz) cp tests/data/refs/*.exr "$work"/ ;;
+    exr_fuzz) cp tests/data/regression/*.exr "$work"/ ;;
+    scene_fuzz) cp scenes/*.json tests/data/regression/*.json "$work"/ ;;
+    camera_file_fuzz) cp tests/fuzz/seeds/camera_file/*.session tests/fuzz/seeds/camera_file/*.pvcc \
+                         tests/fuzz/seeds/camera_file/*.json "$work"/ ;;
+    *) echo "fuzz: $target has no seed rule in tools/test.sh"; exit 1 ;;
     png_fuzz) cp "$seeds"/*.png "$work"/ ;;
     tiff_fuzz) cp "$seeds"/*.tif "$work"/ ;;
     ppm_fuzz) cp "$seeds"/*.ppm "$work"/ ;;
