@@ -26,8 +26,8 @@ FXAA, no tone mapping, no orientation axes: the picture holds only the volume in
 Why a linear TIFF: ParaView blends transfer-function colours in its framebuffer with no display
 (sRGB) encoding, so the codes of its screenshot are linear values scaled to 0..255, whereas vrf's
 PNG previews are sRGB-encoded. --linear-tiff writes the same pixels as 32-bit float TIFF
-(code / 255), which `vrf compare` reads as linear light, like vrf's EXR output; the two then
-compare in any --space.
+(code / 255, LZW-compressed), which `vrf compare` reads as linear light, like vrf's EXR output;
+the two then compare in any --space.
 
 Only the scalar model has a ParaView counterpart; the flake models (tensor, eigen) are vrf's own.
 """
@@ -183,7 +183,7 @@ def main(argv):
         scale.SetOutputScalarTypeToFloat()
         tiff = vtkTIFFWriter()
         tiff.SetInputConnection(scale.GetOutputPort())
-        tiff.SetCompressionToNoCompression()
+        tiff.SetCompressionToLZW()  # lossless; mostly black background, so several times smaller
         tiff.SetFileName(args.linear_tiff)
         tiff.Write()
 
