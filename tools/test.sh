@@ -17,13 +17,16 @@ ctest --preset release
 # file, the scene and camera-file parsers, the image codecs, the geometry kernels, the field,
 # orientation, parallel, distributed and render code), rebuilt with ASan + UBSan. Left to the
 # Release run: the CLI tests that start vrf under mpirun (Open MPI's runtime is reported as
-# leaking by LeakSanitizer); the same loading, exchange and compositing code runs under the
-# sanitizers in process (domain_loading_test, cell_exchange_test, binary_swap_test, ...).
+# leaking by LeakSanitizer; the same loading, exchange and compositing code runs under the
+# sanitizers in process: domain_loading_test, cell_exchange_test, binary_swap_test, ...), and the
+# two that run vrf under an address-space limit (hostile_input_test, info_claims_test: ASan
+# reserves terabytes of shadow address space, so no sanitized process starts under RLIMIT_AS;
+# the corpus CLI test, cli_test, runs every hostile file through the sanitized vrf instead).
 cmake --preset asan >/dev/null
 asan_tests=()
 for f in tests/*/*_test.cpp; do
   case "$(basename "$f" .cpp)" in
-    distributed_render_test | hybrid_determinism_test) continue ;;
+    distributed_render_test | hybrid_determinism_test | hostile_input_test | info_claims_test) continue ;;
   esac
   asan_tests+=("$(basename "$f" .cpp)")
 done
