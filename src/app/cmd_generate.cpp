@@ -1,4 +1,4 @@
-// `vrf generate FLOW -o FILE.vtu`: an analytic flow (vrf-model.md §4) sampled on its mesh and
+// `vrf generate FLOW -o FILE.vtu`: an analytic flow (docs/model.md §4) sampled on its mesh and
 // streamed into a .vtu file, in bounded memory whatever the resolution.
 #include <CLI/CLI.hpp>
 

@@ -1,4 +1,4 @@
-// The analytic flows of vrf-model.md §4, in double precision with exact gradients. Formulas
+// The analytic flows of docs/model.md §4, in double precision with exact gradients. Formulas
 // follow the document (and vrf-model-check.py) term by term; tests compare every gradient with
 // central differences of the velocity.
 #include <algorithm>
@@ -488,7 +488,7 @@ struct FlowEntry {
 
 const std::vector<FlowEntry>& registry() {
   static const std::vector<FlowEntry> entries{
-      {{"couette", "circular Couette flow (exact Navier-Stokes), vrf-model.md 4.2",
+      {{"couette", "circular Couette flow (exact Navier-Stokes), docs/model.md §4.2",
         "annulus R1..R2, height Gamma*(R2-R1); resolution nr,ntheta,nz", cylinderParameters()},
        [](const ParameterReader& p) -> std::unique_ptr<Flow> { return std::make_unique<CouetteFlow>(readCylinders(p)); }},
       {{"taylor-vortex", "kinematic Taylor-vortex model on Couette flow, 4.3",

@@ -13,7 +13,7 @@ double defaultStep(const mesh::HexMesh& mesh) { return mesh::measureCells(mesh).
 namespace {
 
 /// Default: optical depth 10 across an eighth of the thinnest extent, the "turbid Kalliroscope"
-/// look of vrf-model.md §3.3 (sigma0·d = 10 for a Taylor–Couette gap d of 1/8 of the height).
+/// look of docs/model.md §3.3 (sigma0·d = 10 for a Taylor–Couette gap d of 1/8 of the height).
 double resolveSigma0(const SceneDesc& scene, const PreparedField& field) {
   if (scene.optics.sigma0 > 0.0) return scene.optics.sigma0;
   const Bounds3f& bounds = field.bounds;

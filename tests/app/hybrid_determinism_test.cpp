@@ -21,7 +21,8 @@ using vrf::test::runCommand;
 using vrf::test::runVrf;
 
 vrf::test::CommandResult runMpi(int ranks, std::vector<std::string> arguments) {
-  // Root on this machine, 2 cores: allow root, oversubscribe, no binding (parallel-notes.md).
+  // Root on this machine, 2 cores: allow root, oversubscribe, no binding (docs/distributed.md,
+  // Open MPI settings and process binding).
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   ::setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);

@@ -1,4 +1,4 @@
-// Analytic flows (vrf-model.md §4): exact gradients against central differences, traces,
+// Analytic flows (docs/model.md §4): exact gradients against central differences, traces,
 // reference values from vrf-model-check.py, and the special points the document names.
 #include <gtest/gtest.h>
 

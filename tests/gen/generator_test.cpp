@@ -300,7 +300,7 @@ TEST(Generator, InMemoryMeshCarriesExactFieldsAtStoredNodes) {
 }
 
 TEST(Generator, StoredAbcFieldsMatchTheFormulaWrittenHere) {
-  // ABC flow with A = sqrt 3, B = sqrt 2, C = 1 (vrf-model.md 4.8), evaluated here, not by the
+  // ABC flow with A = sqrt 3, B = sqrt 2, C = 1 (docs/model.md §4.8), evaluated here, not by the
   // flow under test, at the stored float position. Two roundings separate the stored value from
   // that: the value's own to float (2^-24·|v| <= 2^-24·(A + B + C)), and the node's, since the
   // field is evaluated at the unrounded node (see InMemoryMeshCarriesExactFieldsAtStoredNodes):

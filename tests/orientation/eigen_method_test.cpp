@@ -1,5 +1,5 @@
-// Eigen method: the analytic cases of vrf-model.md §2.3 and §4 (L1-L5, simple shear, Couette tilt,
-// Burgers core, ABC and Taylor-vortex case fractions), degeneracy handling (§2.6), and the
+// Eigen method: the analytic cases of docs/model.md §2.3 and §4 (L1-L5, simple shear, Couette
+// tilt, Burgers core, ABC and Taylor-vortex case fractions), degeneracy handling (§2.6), and the
 // closed-form solver cross-checked against GSL on random matrices.
 #include "vrf/orientation/eigen_method.h"
 
@@ -256,7 +256,7 @@ TEST(EigenMethod, AbcFlowCaseFractions) {
   EXPECT_EQ(f[0], 0.0);
 }
 
-/// Taylor-vortex kinematic model of vrf-model.md §4.3 at theta = 0 (so J_cart = J_cyl).
+/// Taylor-vortex kinematic model of docs/model.md §4.3 at theta = 0 (so J_cart = J_cyl).
 Mat3d taylorVortexJ(double r, double z) {
   const double r1 = 0.875, r2 = 1.0, d = r2 - r1, rm = 0.5 * (r1 + r2), omega1 = 1.0;
   const double a = -omega1 * r1 * r1 / (r2 * r2 - r1 * r1), b = omega1 * r1 * r1 * r2 * r2 / (r2 * r2 - r1 * r1);

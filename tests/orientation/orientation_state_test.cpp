@@ -1,4 +1,4 @@
-// Angular responses of orientation states (vrf-model.md §2.4, §3.3): closed forms, the energy
+// Angular responses of orientation states (docs/model.md §2.4, §3.3): closed forms, the energy
 // consistency of §2.4 (every state averages to the isotropic value over the sphere), the glossy
 // constants, and the reference-direction switch of the eigen-method intensities.
 #include "vrf/orientation/orientation_state.h"

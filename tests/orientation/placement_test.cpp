@@ -1,4 +1,4 @@
-// Placement of the orientation model (vrf-model.md §2.5): per sample (interpolate J, then
+// Placement of the orientation model (docs/model.md §2.5): per sample (interpolate J, then
 // classify) is continuous across a case boundary; per node (classify at nodes, take the dominant
 // state) jumps there. Plus the renderer-facing OrientationField on both placements.
 #include "vrf/orientation/orientation_model.h"
@@ -19,7 +19,7 @@ namespace {
 
 using test::structuredMesh;
 
-/// L4 of vrf-model.md §4.1 with omega = 1: case 2 for alpha < 0, case 3 for alpha > 0.
+/// L4 of docs/model.md §4.1 with omega = 1: case 2 for alpha < 0, case 3 for alpha > 0.
 Mat3d vortex(double alpha) {
   Mat3d j;
   j << -alpha / 2, -1.0, 0.0, 1.0, -alpha / 2, 0.0, 0.0, 0.0, alpha;

@@ -1,4 +1,4 @@
-// Tensor method (vrf-model.md §1): closed-form normals of simple shear, unidirectional flow,
+// Tensor method (docs/model.md §1): closed-form normals of simple shear, unidirectional flow,
 // Couette and rotation, and the degenerate-case handling of §1.2.
 #include "vrf/orientation/tensor_method.h"
 
@@ -28,7 +28,7 @@ TEST(TensorMethod, UnidirectionalFlowNormalIsSpeedGradient) {
 }
 
 TEST(TensorMethod, CouetteNormalIsRadial) {
-  // u = (A + B/r^2)(-y, x, 0): n = -(2B/r^2) r^ (vrf-model.md §1.1).
+  // u = (A + B/r^2)(-y, x, 0): n = -(2B/r^2) r^ (docs/model.md §1.1).
   const double r1 = 0.875, r2 = 1.0, omega1 = 1.0;
   const double a = -omega1 * r1 * r1 / (r2 * r2 - r1 * r1), b = omega1 * r1 * r1 * r2 * r2 / (r2 * r2 - r1 * r1);
   for (double r : {0.875, 0.9, 0.95, 0.99}) {  // not R2: the outer wall is at rest, u = 0 there

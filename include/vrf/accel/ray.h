@@ -1,6 +1,6 @@
 #pragma once
-/// \file The values that cross the traversal/shading border (architecture invariant 2): a ray, the
-/// interval it spends in one hex cell, and the sink that receives those intervals in ray order.
+/// \file The values that cross the traversal/shading border (docs/architecture.md, invariant
+/// traversal/shading border (I2)): a ray, the interval it spends in one hex cell, and the sink that receives those intervals in ray order.
 ///
 /// A traversal calls sink.accept(interval) once per interval, in increasing tIn, as it finds them.
 /// Returning false stops the walk at once: no cell behind the last accepted interval is visited,

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Nodal velocity gradient J_ij = du_i/dx_j on an unstructured hex mesh (vrf-model.md §0:
+/// \file Nodal velocity gradient J_ij = du_i/dx_j on an unstructured hex mesh (docs/model.md §0:
 /// row = velocity component, column = derivative direction), stored as a 9-component point array
 /// in row-major order (the same order as VTK's gradient filter: du/dx, du/dy, du/dz, dv/dx, ...).
 ///

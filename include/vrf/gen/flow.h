@@ -1,5 +1,5 @@
 #pragma once
-/// \file Analytic velocity fields with exact gradients (../shared/docs/vrf-model.md §4): the
+/// \file Analytic velocity fields with exact gradients (docs/model.md §4): the
 /// built-in datasets, and the ground truth that gradient and orientation tests compare against.
 /// Each flow also names the domain it is meant to be meshed on (gen/mesh_shapes.h).
 

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Eigen method (Hecht, Mucha & Turk 2010; vrf-model.md §2): the long-time orientation of a
+/// \file Eigen method (Hecht, Mucha & Turk 2010; docs/model.md §2): the long-time orientation of a
 /// thin flake under a constant velocity gradient J (J_ij = du_i/dx_j).
 ///
 /// Classification uses the deviator J_dev = J - (tr J / 3) I, scaled to unit Frobenius norm (same
@@ -35,7 +35,7 @@ struct EigenAnalysis {
   double delta = 0.0;       ///< (Q/3)^3 + (R/2)^2 of Jn: < 0 case 1, > 0 cases 2/3.
 };
 
-/// Closed-form analysis through the invariants (vrf-model.md §2.2); eigenvalues are polished by a
+/// Closed-form analysis through the invariants (docs/model.md §2.2); eigenvalues are polished by a
 /// Newton step on the characteristic polynomial, eigenvectors are cross products of rows/columns
 /// of J_dev - lambda I, with rank-1 fallbacks for repeated eigenvalues (e.g. simple shear gives
 /// case 1 with normal y^, the flow's long-time limit).
@@ -45,7 +45,7 @@ EigenAnalysis analyzeClosedForm(const Mat3d& j);
 /// Throws InternalError if GSL fails. Thread-safe (per-thread workspaces).
 EigenAnalysis analyzeGsl(const Mat3d& j);
 
-/// Degeneracy handling of the eigen method (vrf-model.md §2.6).
+/// Degeneracy handling of the eigen method (docs/model.md §2.6).
 struct EigenParams {
   double epsJ = 1e-6;  ///< ISO where |J_dev|_F < epsJ * sRef (§2.6a).
   double sRef = 1.0;   ///< Strain-rate scale (default in the pipeline: max |J_dev|_F over the data).

@@ -3,7 +3,7 @@
 /// (per node | per sample), parameters, reference scales measured from the data, and the
 /// functions that turn the 8 nodal values of a cell plus trilinear weights into a state.
 ///
-/// Placements (vrf-model.md §2.5):
+/// Placements (docs/model.md §2.5):
 ///  - Sample (default, recommended): interpolate J (and u) trilinearly to the sample, then run the
 ///    method there. Eigenvectors are never interpolated, so the state is as smooth as the blend of
 ///    §2.6 allows.

@@ -1,5 +1,5 @@
 #pragma once
-/// \file The flake orientation at a point and its angular responses (vrf-model.md §2.4, §3.3).
+/// \file The flake orientation at a point and its angular responses (docs/model.md §2.4, §3.3).
 ///
 /// A state is a blend of the three pure states ORIENTED(n) (flakes share the normal n),
 /// TUMBLING(a) (flakes spin about the axis a, normal uniformly on the circle perpendicular to a)
@@ -16,7 +16,7 @@
 
 namespace vrf::orientation {
 
-/// Eigen-method class of a point (vrf-model.md §2.2); also the value stored in `vrf_case`.
+/// Eigen-method class of a point (docs/model.md §2.2); also the value stored in `vrf_case`.
 /// The tensor method uses Iso and Case1 (= oriented) only.
 enum class FlakeCase : std::uint8_t {
   Iso = 0,    ///< Degenerate (J or u ~ 0): isotropic flakes.

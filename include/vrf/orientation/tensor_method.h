@@ -1,5 +1,5 @@
 #pragma once
-/// \file Tensor method (Barth & Burns 2007; vrf-model.md §1): flake normal
+/// \file Tensor method (Barth & Burns 2007; docs/model.md §1): flake normal
 /// n = 2 D u^ - 2 (u^.D u^) u^ = 2 (I - u^u^T) D u^, |n| = shear rate across the streamline,
 /// with the degenerate-case handling of §1.2: ISO where |u| <= eps_u U_ref, otherwise
 /// ORIENTED(n/|n|, c) with confidence c = |n|^2 / (|n|^2 + s0^2).

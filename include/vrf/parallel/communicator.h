@@ -1,7 +1,8 @@
 #pragma once
 /// \file The small message-passing interface that decomposition and compositing are written
-/// against (architecture invariant 5): an MPI backend (mpi_communicator.h) and an in-process
-/// backend (local_communicator.h) implement it, so binary swap for any number of blocks is tested
+/// against (docs/architecture.md, invariant blocks are decoupled from ranks; the communicator is
+/// testable in process (I5)): an MPI backend (mpi_communicator.h) and an in-process backend
+/// (local_communicator.h) implement it, so binary swap for any number of blocks is tested
 /// in one process and MPI runs only confirm. Every rank calls the collectives in the same order.
 
 #include <cstddef>

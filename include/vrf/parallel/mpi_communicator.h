@@ -1,7 +1,7 @@
 #pragma once
 /// \file The MPI backend. This header does not include <mpi.h>: only mpi_communicator.cpp does
-/// (architecture invariant 6). MPI errors become vrf::InternalError; a failing rank calls abort(),
-/// which prints its message once and MPI_Aborts, so no other rank waits forever.
+/// (docs/architecture.md, invariant each third-party library has one home (I6)). MPI errors
+/// become vrf::InternalError; a failing rank calls abort(), which prints its message once and MPI_Aborts, so no other rank waits forever.
 
 #include <functional>
 #include <memory>

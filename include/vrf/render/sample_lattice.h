@@ -1,5 +1,5 @@
 #pragma once
-/// \file The global sample lattice of a ray, t_k = (k + 1/2)·Δs (vrf-model.md §3.3). A sample's
+/// \file The global sample lattice of a ray, t_k = (k + 1/2)·Δs (docs/model.md §3.3). A sample's
 /// t depends only on k and Δs, never on the cell, tile, thread or rank that evaluates it, so
 /// none of those can introduce seams.
 

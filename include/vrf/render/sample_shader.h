@@ -1,6 +1,6 @@
 #pragma once
 /// \file Flake optics of one sample from its orientation state: extinction from the flakes'
-/// facing of the eye, colour from the light (vrf-model.md §3.3), or the 2012 paper's per-sample
+/// facing of the eye, colour from the light (docs/model.md §3.3), or the 2012 paper's per-sample
 /// opacity.
 
 #include <algorithm>

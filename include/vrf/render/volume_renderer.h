@@ -4,7 +4,7 @@
 /// evaluated per cell (cell_sampler.h) and shaded (sample_shader.h, or a scalar transfer
 /// function), their segments partitioning each stretch of the ray inside the mesh
 /// (stretch_segments.h) and composited front to back with early termination
-/// (segment_compositor.h); the background is applied once at the end (vrf-model.md §3.3).
+/// (segment_compositor.h); the background is applied once at the end (docs/model.md §3.3).
 ///
 /// A segment's opacity is 1 - exp(-sigma·length): per unit length, so a uniform medium gives
 /// Beer–Lambert exactly at any step and the image converges as the step shrinks; a field that
