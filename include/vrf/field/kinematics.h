@@ -1,8 +1,8 @@
 #pragma once
 /// \file Kinematic quantities derived from the velocity gradient J_ij = du_i/dx_j
 /// (docs/model.md §0): rate of strain D = (J + J^T)/2, spin W = (J - J^T)/2, vorticity
-/// omega = curl u (W v = omega x v / 2), Q-criterion Q = (|W|^2 - |D|^2)/2 (Frobenius norms; > 0 where rotation dominates strain), speed
-/// |u|. Point functions are inline; the array functions produce the derived point arrays.
+/// omega = curl u (W v = omega x v / 2), Q-criterion Q = (|W|^2 - |D|^2)/2 (Frobenius norms;
+/// > 0 where rotation dominates strain), speed |u|. Point functions are inline; the array functions produce the derived point arrays.
 
 #include <string>
 #include <string_view>
