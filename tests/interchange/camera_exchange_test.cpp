@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_capture.h"
+
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -154,14 +156,7 @@ TEST(CameraExchange, EquivalentVisItAndParaViewCamerasGiveOneCameraDesc) {
 }
 
 TEST(CameraExchange, UnsupportedVisItViewsAreInputErrors) {
-  const auto message = [](const VisItView3D& v) {
-    try {
-      toCameraDesc(v, "view.json");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = [](const VisItView3D& v) { return test::inputErrorOf([&] { toCameraDesc(v, "view.json"); }); };
   VisItView3D v;
   v.imagePan = {0.1, 0.0};
   EXPECT_EQ(message(v).rfind("view.json: imagePan: ", 0), 0u) << message(v);
@@ -239,14 +234,7 @@ TEST(CameraExchange, ReadsTheViewOfAVisItSession) {
   EXPECT_FALSE(v.perspective);
   EXPECT_TRUE(v.centerOfRotationSet);
   EXPECT_EQ(v.eyeAngle, 2.0);  // absent: VisIt's default
-  const auto fails = [](const char* text) {
-    try {
-      parseVisItView(text, "b.session");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto fails = [](const char* text) { return test::inputErrorOf([&] { parseVisItView(text, "b.session"); }); };
   EXPECT_EQ(fails("<Object name=\"VisIt\"/>").rfind("b.session: ", 0), 0u);
   EXPECT_NE(fails(R"(<Object name="View3DAttributes"><Field name="focus" type="doubleArray">1 2</Field></Object>)")
                 .find("View3DAttributes.focus"),
@@ -338,25 +326,14 @@ TEST(CameraExchange, ReadsVrfCameraObjectsAndScenes) {
   EXPECT_EQ(d.projection, Projection::Orthographic);
   EXPECT_EQ(d.parallelScale, 2.0);
   EXPECT_EQ(d.viewAngle, 30.0);
-  const auto fails = [](const char* text) {
-    try {
-      parseVrfCamera(text, "cam.json");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto fails = [](const char* text) { return test::inputErrorOf([&] { parseVrfCamera(text, "cam.json"); }); };
   EXPECT_EQ(fails(R"({"view_angle": 20})").rfind("cam.json: camera", 0), 0u);
   EXPECT_EQ(fails(R"({"position": [0, 1, 0], "focal_point": [0, 0, 0], "zoom": 2})").rfind("cam.json: camera.zoom", 0), 0u);
 }
 
 std::string errorOf(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  const std::string error = test::inputErrorOf(read);
+  return error == test::kNoInputError ? std::string("no error") : error;
 }
 
 TEST(CameraExchange, EmptyOrGarbagePvccProxiesAreRefused) {

@@ -2,20 +2,20 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_capture.h"
+
 namespace vrf::json {
 namespace {
 
 template <typename Read>
 std::string errorOf(const std::string& text, Read read) {
   const Json j = parseStrict(text, "f.json");
-  try {
+  const std::string error = test::inputErrorOf([&] {
     ObjectReader r(j, "top", "f.json", "(see the docs)");
     read(r);
     r.finish();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  });
+  return error == test::kNoInputError ? std::string() : error;
 }
 
 TEST(ObjectReader, ReadsTypedFieldsAndLeavesAbsentOnesAlone) {

@@ -2,18 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_capture.h"
+
 #include "vrf/core/error.h"
 
 namespace vrf::json {
 namespace {
 
 std::string errorOf(const std::string& text) {
-  try {
-    parseStrict(text, "f.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  const std::string error = test::inputErrorOf([&] { parseStrict(text, "f.json"); });
+  return error == test::kNoInputError ? std::string() : error;
 }
 
 std::string nested(int depth) { return std::string(static_cast<std::size_t>(depth), '[') + std::string(static_cast<std::size_t>(depth), ']'); }

@@ -2,18 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_capture.h"
+
 #include "vrf/core/error.h"
 
 namespace vrf::render {
 namespace {
 
 std::string errorOf(const std::string& json, const std::vector<std::string>& overrides = {}) {
-  try {
-    parseScene(json, "s.json", overrides);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  const std::string error = test::inputErrorOf([&] { parseScene(json, "s.json", overrides); });
+  return error == test::kNoInputError ? std::string() : error;
 }
 
 TEST(Scene, DefaultsWhenOnlyInputIsGiven) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_capture.h"
+
 #include <cmath>
 #include <string>
 
@@ -23,12 +25,8 @@ PreparedField box() {
 std::string messageOf(double step, int width, int height) {
   RenderParameters parameters = resolveParameters(SceneDesc{}, box());
   parameters.step = step;
-  try {
-    checkWorkBudget(parameters, box(), width, height);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  const std::string error = test::inputErrorOf([&] { checkWorkBudget(parameters, box(), width, height); });
+  return error == test::kNoInputError ? std::string() : error;
 }
 
 TEST(WorkBudget, EstimateIsPixelsTimesDiagonalOverStep) {
