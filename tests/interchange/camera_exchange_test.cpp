@@ -2,11 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include "support/error_capture.h"
-
 #include <cmath>
 #include <functional>
 #include <numbers>
+
+#include "support/error_capture.h"
 
 #include "vrf/core/error.h"
 

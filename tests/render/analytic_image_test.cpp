@@ -13,6 +13,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "support/box_chord.h"
+
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/gen/generator.h"
 #include "vrf/render/volume_renderer.h"
@@ -67,24 +69,10 @@ Ray pixelRay(const CameraDesc& d, int width, int height, int x, int y) {
   return {d.position, (forward + h * (sx * right + sy * up)).normalized()};
 }
 
-struct Chord {
-  double enter = 0.0, exit = 0.0;  ///< Ray parameters; exit <= enter when the ray misses.
-};
+using Chord = test::BoxChord;
 
-/// The part of the ray (t >= 0) inside [-1, 1]^3: the slab test.
-Chord chordThroughBox(const Ray& ray) {
-  double t0 = 0.0, t1 = 1e300;
-  for (int a = 0; a < 3; ++a) {
-    if (ray.direction[a] == 0.0) {
-      if (std::abs(ray.origin[a]) > 1.0) return {};
-      continue;
-    }
-    const double ta = (-1.0 - ray.origin[a]) / ray.direction[a], tb = (1.0 - ray.origin[a]) / ray.direction[a];
-    t0 = std::max(t0, std::min(ta, tb));
-    t1 = std::min(t1, std::max(ta, tb));
-  }
-  return {t0, t1};
-}
+/// The part of the ray (t >= 0) inside [-1, 1]^3: the slab test (tests/support/box_chord.h).
+Chord chordThroughBox(const Ray& ray) { return test::chordThroughUnitBox(ray.origin, ray.direction); }
 
 /// Whether [enter, exit] holds a point of the sample lattice t_k = (k + 1/2)·step (camera.h):
 /// the renderer documents that a stretch shorter than the step without one contributes nothing

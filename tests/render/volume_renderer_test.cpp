@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "support/box_chord.h"
+
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/core/parallel.h"
 #include "vrf/gen/generator.h"
@@ -50,12 +52,8 @@ TEST(VolumeRenderer, UniformExtinctionMatchesBeerLambertOnAJitteredMesh) {
     const Vec3d target(u(rng), u(rng), u(rng));
     const Vec3d dir = Vec3d(u(rng), u(rng), u(rng)).normalized();
     const Vec3d origin = target - 5.0 * dir;
-    double t0 = 0.0, t1 = 1e30;
-    for (int a = 0; a < 3; ++a) {
-      const double ta = (-1.0 - origin[a]) / dir[a], tb = (1.0 - origin[a]) / dir[a];
-      t0 = std::max(t0, std::min(ta, tb));
-      t1 = std::min(t1, std::max(ta, tb));
-    }
+    const test::BoxChord chord = test::chordThroughUnitBox(origin, dir);
+    const double t0 = chord.enter, t1 = chord.exit;
     accel::TraversalStats stats;
     const RayResult r = renderer.traceRay({origin, dir}, stats);
     EXPECT_NEAR(r.alpha, 1.0 - std::exp(-sigma * (t1 - t0)), 1e-9) << "trial " << trial;

@@ -3,10 +3,10 @@
 
 #include <gtest/gtest.h>
 
-#include "support/error_capture.h"
-
 #include <cmath>
 #include <string>
+
+#include "support/error_capture.h"
 
 #include "vrf/core/error.h"
 
