@@ -8,7 +8,8 @@ add_library(vrf_test_support STATIC ${support_sources})
 target_include_directories(vrf_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vrf_test_support PUBLIC vrf::app GTest::gtest)
 target_link_libraries(vrf_test_support PRIVATE TBB::tbb)  # support/explicit_arena.cpp only
-target_compile_definitions(vrf_test_support PRIVATE VRF_EXECUTABLE_PATH="$<TARGET_FILE:vrf>")
+target_compile_definitions(vrf_test_support PRIVATE VRF_EXECUTABLE_PATH="$<TARGET_FILE:vrf>"
+                                                    VRF_MPIEXEC_PATH="${MPIEXEC_EXECUTABLE}")
 
 foreach(source IN LISTS test_sources)
   get_filename_component(test_name ${source} NAME_WE)

@@ -17,9 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::runVrf;
 
-bool isOneLine(const std::string& text) {
-  return !text.empty() && text.back() == '\n' && text.find('\n') == text.size() - 1;
-}
+using test::isOneLine;
 
 TEST(Cli, HelpListsSubcommands) {
   const auto result = runVrf({"--help"});

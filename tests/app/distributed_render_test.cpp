@@ -60,17 +60,7 @@ double coverage(const fs::path& file) {
   return double(covered) / (double(x.width()) * x.height());
 }
 
-vrf::test::CommandResult runMpi(int ranks, std::vector<std::string> arguments) {
-  // Root on this machine, 2 cores: allow root, oversubscribe, no binding (docs/distributed.md,
-  // Open MPI settings and process binding).
-  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  ::setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);
-  ::setenv("OMPI_MCA_hwloc_base_binding_policy", "none", 1);
-  std::vector<std::string> command{"-np", std::to_string(ranks), VRF_EXECUTABLE};
-  command.insert(command.end(), arguments.begin(), arguments.end());
-  return runCommand(VRF_MPIEXEC, command);
-}
+using vrf::test::runMpi;
 
 /// The lines of `text` that start with "vrf: error:".
 std::vector<std::string> errorLines(const std::string& text) {

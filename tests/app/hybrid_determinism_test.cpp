@@ -20,17 +20,7 @@ namespace fs = std::filesystem;
 using vrf::test::runCommand;
 using vrf::test::runVrf;
 
-vrf::test::CommandResult runMpi(int ranks, std::vector<std::string> arguments) {
-  // Root on this machine, 2 cores: allow root, oversubscribe, no binding (docs/distributed.md,
-  // Open MPI settings and process binding).
-  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  ::setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);
-  ::setenv("OMPI_MCA_hwloc_base_binding_policy", "none", 1);
-  std::vector<std::string> command{"-np", std::to_string(ranks), VRF_EXECUTABLE};
-  command.insert(command.end(), arguments.begin(), arguments.end());
-  return runCommand(VRF_MPIEXEC, command);
-}
+using vrf::test::runMpi;
 
 std::vector<std::string> renderArguments(const std::string& model, int threads, const fs::path& output) {
   return {"render", std::string(VRF_TEST_SOURCE_DIR) + "/../scenes/taylor-couette-tensor.json", "--quiet",

@@ -16,9 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::runVrf;
 
-bool isOneLine(const std::string& text) {
-  return !text.empty() && text.back() == '\n' && text.find('\n') == text.size() - 1;
-}
+using test::isOneLine;
 
 /// Two unit hexes along x with a velocity field; `nanAt` >= 0 puts a NaN in that node's velocity.
 mesh::HexMesh twoHexes(int nanAt = -1) {

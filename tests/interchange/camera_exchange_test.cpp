@@ -155,8 +155,16 @@ TEST(CameraExchange, EquivalentVisItAndParaViewCamerasGiveOneCameraDesc) {
   expectSameDesc(toCameraDesc(v), toCameraDesc(c));
 }
 
+/// The InputError message of `read`, or "no error".
+std::string errorOf(const std::function<void()>& read) {
+  const std::string error = test::inputErrorOf(read);
+  return error == test::kNoInputError ? std::string("no error") : error;
+}
+
 TEST(CameraExchange, UnsupportedVisItViewsAreInputErrors) {
-  const auto message = [](const VisItView3D& v) { return test::inputErrorOf([&] { toCameraDesc(v, "view.json"); }); };
+  const auto message = [](const VisItView3D& v) {
+    return errorOf([&] { toCameraDesc(v, "view.json"); });
+  };
   VisItView3D v;
   v.imagePan = {0.1, 0.0};
   EXPECT_EQ(message(v).rfind("view.json: imagePan: ", 0), 0u) << message(v);
@@ -329,11 +337,6 @@ TEST(CameraExchange, ReadsVrfCameraObjectsAndScenes) {
   const auto fails = [](const char* text) { return test::inputErrorOf([&] { parseVrfCamera(text, "cam.json"); }); };
   EXPECT_EQ(fails(R"({"view_angle": 20})").rfind("cam.json: camera", 0), 0u);
   EXPECT_EQ(fails(R"({"position": [0, 1, 0], "focal_point": [0, 0, 0], "zoom": 2})").rfind("cam.json: camera.zoom", 0), 0u);
-}
-
-std::string errorOf(const std::function<void()>& read) {
-  const std::string error = test::inputErrorOf(read);
-  return error == test::kNoInputError ? std::string("no error") : error;
 }
 
 TEST(CameraExchange, EmptyOrGarbagePvccProxiesAreRefused) {

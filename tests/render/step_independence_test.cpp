@@ -14,6 +14,8 @@
 
 #include <numbers>
 
+#include "support/test_meshes.h"
+
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/gen/generator.h"
 #include "vrf/image/image_compare.h"
@@ -22,15 +24,7 @@
 namespace vrf::render {
 namespace {
 
-mesh::HexMesh abcBox() {
-  gen::GenerateOptions g;
-  g.flow = "abc";
-  g.resolution = std::array<int, 3>{10, 10, 10};
-  g.jitter = 0.1;
-  mesh::HexMesh m = gen::generateMesh(g);
-  for (Vec3f& p : m.points) p = (p / float(std::numbers::pi)) - Vec3f::Ones();  // to [-1, 1]^3
-  return m;
-}
+using test::abcBox;  // the ABC flow on a jittered box scaled to [-1, 1]^3
 
 image::Image renderAt(const mesh::HexMesh& m, const SceneDesc& scene, double step) {
   const auto traversal = accel::makeCellTraversal(m);

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "support/box_chord.h"
+#include "support/test_meshes.h"
 
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/core/parallel.h"
@@ -105,16 +106,8 @@ image::Image renderImage(const mesh::HexMesh& m, const SceneDesc& scene, double 
   return renderer.render(Camera(d, 40, 32), stats);
 }
 
-mesh::HexMesh abcBox() {
-  gen::GenerateOptions g;
-  g.flow = "abc";
-  g.resolution = std::array<int, 3>{10, 10, 10};
-  g.jitter = 0.1;
-  mesh::HexMesh m = gen::generateMesh(g);
-  // Scale the 2π box to [-1, 1]^3 so the camera above frames it; the gradient scales with it.
-  for (Vec3f& p : m.points) p = (p / float(std::numbers::pi)) - Vec3f::Ones();
-  return m;
-}
+// The ABC flow on a jittered box scaled to [-1, 1]^3, so the camera above frames it.
+using test::abcBox;
 
 TEST(VolumeRenderer, HalvingTheStepChangesTheImageByLessThan1e3) {
   const mesh::HexMesh m = abcBox();

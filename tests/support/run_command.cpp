@@ -56,4 +56,14 @@ CommandResult runVrf(const std::vector<std::string>& arguments) {
   return runCommand(VRF_EXECUTABLE_PATH, arguments);
 }
 
+CommandResult runMpi(int ranks, const std::vector<std::string>& arguments) {
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  ::setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);
+  ::setenv("OMPI_MCA_hwloc_base_binding_policy", "none", 1);
+  std::vector<std::string> command{"-np", std::to_string(ranks), VRF_EXECUTABLE_PATH};
+  command.insert(command.end(), arguments.begin(), arguments.end());
+  return runCommand(VRF_MPIEXEC_PATH, command);
+}
+
 }  // namespace vrf::test

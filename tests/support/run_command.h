@@ -20,4 +20,14 @@ CommandResult runCommand(const std::string& program, const std::vector<std::stri
 /// Runs the vrf executable built with the tests.
 CommandResult runVrf(const std::vector<std::string>& arguments);
 
+/// Runs `mpiexec -np ranks vrf arguments...`. Root on this machine, 2 cores: allows root,
+/// oversubscribes and switches binding off (docs/distributed.md, Open MPI settings and process
+/// binding) through the Open MPI environment variables, which it sets in this process.
+CommandResult runMpi(int ranks, const std::vector<std::string>& arguments);
+
+/// Whether `text` is exactly one line ending in a newline (the one-line error rule).
+inline bool isOneLine(const std::string& text) {
+  return !text.empty() && text.back() == '\n' && text.find('\n') == text.size() - 1;
+}
+
 }  // namespace vrf::test

@@ -1,5 +1,10 @@
 #include "support/test_meshes.h"
 
+#include <array>
+#include <numbers>
+
+#include "vrf/gen/generator.h"
+
 namespace vrf::test {
 
 mesh::HexMesh structuredMesh(int nx, int ny, int nz, const ParametricMap& map) {
@@ -13,6 +18,16 @@ mesh::HexMesh structuredMesh(int nx, int ny, int nz, const ParametricMap& map) {
       for (int i = 0; i < nx; ++i)
         m.cells.push_back({id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
                            id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)});
+  return m;
+}
+
+mesh::HexMesh abcBox() {
+  gen::GenerateOptions g;
+  g.flow = "abc";
+  g.resolution = std::array<int, 3>{10, 10, 10};
+  g.jitter = 0.1;
+  mesh::HexMesh m = gen::generateMesh(g);
+  for (Vec3f& p : m.points) p = (p / float(std::numbers::pi)) - Vec3f::Ones();
   return m;
 }
 
