@@ -136,12 +136,7 @@ TEST(VolumeRenderer, FaceWalkAndAllHitsGiveTheSameImage) {
 
 TEST(VolumeRenderer, FaceWalkImageMatchesTheBruteForceReferenceOnATinyMesh) {
   // The brute-force traversal tests every cell against every ray (no BVH, no walk).
-  gen::GenerateOptions g;
-  g.flow = "abc";
-  g.resolution = std::array<int, 3>{4, 4, 4};
-  g.jitter = 0.12;
-  mesh::HexMesh m = gen::generateMesh(g);
-  for (Vec3f& p : m.points) p = (p / float(std::numbers::pi)) - Vec3f::Ones();
+  const mesh::HexMesh m = abcBox(4, 0.12);
   for (const char* model : {"tensor", "eigen"}) {
     const SceneDesc scene = flakeScene(model);
     const image::Image walk = renderImage(m, scene, 0.02, accel::TraversalKind::FaceWalk);

@@ -21,11 +21,11 @@ mesh::HexMesh structuredMesh(int nx, int ny, int nz, const ParametricMap& map) {
   return m;
 }
 
-mesh::HexMesh abcBox() {
+mesh::HexMesh abcBox(int resolution, double jitter) {
   gen::GenerateOptions g;
   g.flow = "abc";
-  g.resolution = std::array<int, 3>{10, 10, 10};
-  g.jitter = 0.1;
+  g.resolution = std::array<int, 3>{resolution, resolution, resolution};
+  g.jitter = jitter;
   mesh::HexMesh m = gen::generateMesh(g);
   for (Vec3f& p : m.points) p = (p / float(std::numbers::pi)) - Vec3f::Ones();
   return m;

@@ -16,9 +16,9 @@ using ParametricMap = std::function<Vec3d(double, double, double)>;
 /// float); cells are in VTK hexahedron order, i fastest. No point or cell data.
 mesh::HexMesh structuredMesh(int nx, int ny, int nz, const ParametricMap& map);
 
-/// The ABC flow (`vrf generate abc`, default parameters) on a 10^3 box with jitter 0.1, scaled
-/// from its 2π box to [-1, 1]^3 (the gradient scales with it): the flake-image scene of
-/// volume_renderer_test and step_independence_test.
-mesh::HexMesh abcBox();
+/// The ABC flow (`vrf generate abc`, default parameters) on a resolution^3 box with the given
+/// jitter, scaled from its 2π box to [-1, 1]^3 (the gradient scales with it): the flake-image
+/// scene of volume_renderer_test and step_independence_test.
+mesh::HexMesh abcBox(int resolution = 10, double jitter = 0.1);
 
 }  // namespace vrf::test
