@@ -5,6 +5,9 @@
 #include <cmath>
 #include <random>
 
+#include "support/box_chord.h"
+#include "support/test_meshes.h"
+
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/core/parallel.h"
 #include "vrf/gen/generator.h"
@@ -50,12 +53,8 @@ TEST(VolumeRenderer, UniformExtinctionMatchesBeerLambertOnAJitteredMesh) {
     const Vec3d target(u(rng), u(rng), u(rng));
     const Vec3d dir = Vec3d(u(rng), u(rng), u(rng)).normalized();
     const Vec3d origin = target - 5.0 * dir;
-    double t0 = 0.0, t1 = 1e30;
-    for (int a = 0; a < 3; ++a) {
-      const double ta = (-1.0 - origin[a]) / dir[a], tb = (1.0 - origin[a]) / dir[a];
-      t0 = std::max(t0, std::min(ta, tb));
-      t1 = std::min(t1, std::max(ta, tb));
-    }
+    const test::BoxChord chord = test::chordThroughUnitBox(origin, dir);
+    const double t0 = chord.enter, t1 = chord.exit;
     accel::TraversalStats stats;
     const RayResult r = renderer.traceRay({origin, dir}, stats);
     EXPECT_NEAR(r.alpha, 1.0 - std::exp(-sigma * (t1 - t0)), 1e-9) << "trial " << trial;
@@ -107,16 +106,8 @@ image::Image renderImage(const mesh::HexMesh& m, const SceneDesc& scene, double 
   return renderer.render(Camera(d, 40, 32), stats);
 }
 
-mesh::HexMesh abcBox() {
-  gen::GenerateOptions g;
-  g.flow = "abc";
-  g.resolution = std::array<int, 3>{10, 10, 10};
-  g.jitter = 0.1;
-  mesh::HexMesh m = gen::generateMesh(g);
-  // Scale the 2π box to [-1, 1]^3 so the camera above frames it; the gradient scales with it.
-  for (Vec3f& p : m.points) p = (p / float(std::numbers::pi)) - Vec3f::Ones();
-  return m;
-}
+// The ABC flow on a jittered box scaled to [-1, 1]^3, so the camera above frames it.
+using test::abcBox;
 
 TEST(VolumeRenderer, HalvingTheStepChangesTheImageByLessThan1e3) {
   const mesh::HexMesh m = abcBox();
@@ -145,12 +136,7 @@ TEST(VolumeRenderer, FaceWalkAndAllHitsGiveTheSameImage) {
 
 TEST(VolumeRenderer, FaceWalkImageMatchesTheBruteForceReferenceOnATinyMesh) {
   // The brute-force traversal tests every cell against every ray (no BVH, no walk).
-  gen::GenerateOptions g;
-  g.flow = "abc";
-  g.resolution = std::array<int, 3>{4, 4, 4};
-  g.jitter = 0.12;
-  mesh::HexMesh m = gen::generateMesh(g);
-  for (Vec3f& p : m.points) p = (p / float(std::numbers::pi)) - Vec3f::Ones();
+  const mesh::HexMesh m = abcBox(4, 0.12);
   for (const char* model : {"tensor", "eigen"}) {
     const SceneDesc scene = flakeScene(model);
     const image::Image walk = renderImage(m, scene, 0.02, accel::TraversalKind::FaceWalk);
