@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <system_error>
 
 #include "vrf/core/error.h"
 #include "vrf/core/signal_cleanup.h"
@@ -156,7 +157,42 @@ void AtomicOutputFile::commit() {
   cleanupSlot_ = -1;
 }
 
+namespace {
+
+const char* fileKind(std::filesystem::file_type type) {
+  switch (type) {
+    case std::filesystem::file_type::directory:
+      return "a directory";
+    case std::filesystem::file_type::fifo:
+      return "a FIFO";
+    case std::filesystem::file_type::character:
+      return "a character device";
+    case std::filesystem::file_type::block:
+      return "a block device";
+    case std::filesystem::file_type::socket:
+      return "a socket";
+    default:
+      return "not a plain file";
+  }
+}
+
+}  // namespace
+
+void requireRegularInputFile(const std::filesystem::path& path) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (error || status.type() == std::filesystem::file_type::not_found)
+    throwInputError(path.string(), "",
+                    "cannot open: " +
+                        (error ? error : std::make_error_code(std::errc::no_such_file_or_directory)).message());
+  if (status.type() != std::filesystem::file_type::regular)
+    throwInputError(path.string(), "", std::string("not a regular file (") + fileKind(status.type()) +
+                                           "); inputs must be regular files");
+}
+
 std::string readWholeFile(const std::filesystem::path& path) {
+  // Checked before opening: opening a FIFO for reading blocks until a writer appears.
+  requireRegularInputFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throwInputError(path.string(), "", "cannot open: " + systemReason());
   std::error_code error;

@@ -75,8 +75,16 @@ Dataset::Dataset(const GenerateOptions& options) : options_(options), flow_(make
 
 Vec3d Dataset::position(std::uint64_t node) const {
   const Vec3d x = jitteredNode(*shape_, node, options_.jitter, options_.seed);
-  if (options_.precision == ScalarType::Float32) return x.cast<float>().cast<double>();
-  return x;
+  if (options_.precision != ScalarType::Float32) return x;
+  // Each component rounded to the float that is stored, one by one through a volatile float:
+  // Eigen's x.cast<float>().cast<double>() lost the round trip for x and y in Release (GCC -O3),
+  // so the fields were evaluated up to half a float ulp away from the stored points.
+  Vec3d rounded;
+  for (int i = 0; i < 3; ++i) {
+    const volatile float component = static_cast<float>(x[i]);
+    rounded[i] = static_cast<double>(component);
+  }
+  return rounded;
 }
 
 void Dataset::fillNodes(std::span<const std::uint64_t> nodeIds, mesh::HexMesh& mesh) const {

@@ -5,6 +5,9 @@
 
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
+#include "vrf/io/mesh_counts.h"
+#include "vrf/io/read_limits.h"
+#include "vrf/mesh/hex_mesh.h"
 #include "vrf/io/pvtu_reader.h"
 #include "vrf/io/vtk_legacy_reader.h"
 #include "vrf/io/vtu_reader.h"
@@ -16,6 +19,27 @@ std::string lowerExtension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
+}
+
+/// A legacy file is read whole before it is parsed: the counts its head declares are checked
+/// against the 32-bit limits and the memory budget first, so that a file past them fails with
+/// its message instead of in the allocator.
+void checkLegacyHead(const std::filesystem::path& path, const ReadLimits& limits) {
+  requireRegularFile(path);
+  const MeshCounts counts = peekMeshCounts(path);
+  if (counts.nodes && *counts.nodes > mesh::kMaxNodes)
+    throwInputError(path.string(), "points",
+                    std::to_string(*counts.nodes) + " nodes exceed the 32-bit limit of " +
+                        std::to_string(mesh::kMaxNodes) + "; split the mesh into pieces (.pvtu)");
+  if (counts.cells && *counts.cells > mesh::kMaxCells)
+    throwInputError(path.string(), "cells",
+                    std::to_string(*counts.cells) + " cells exceed the 32-bit limit of " +
+                        std::to_string(mesh::kMaxCells) + "; split the mesh into pieces (.pvtu)");
+  std::error_code error;
+  const std::uint64_t size = std::filesystem::file_size(path, error);
+  MemoryEstimate memory(limits.memoryBudgetBytes, path.string());
+  if (!error) memory.add(size, "", "reading the file");
+  if (counts.nodes) memory.require(saturatingProduct(*counts.nodes, 3, sizeof(float)), "points", "POINTS");
 }
 
 }  // namespace
@@ -30,6 +54,7 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
   }
   if (ext != ".vtk" && ext != ".vtu")
     throwInputError(path.string(), "", "unknown mesh format '" + ext + "' (expected .vtk, .vtu or .pvtu)");
+  if (ext == ".vtk") checkLegacyHead(path, limits);
   const std::string bytes = readInputFile(path);
   if (ext == ".vtu") {
     if (format) *format = "vtu";

@@ -22,6 +22,7 @@
 #include "vrf/core/version_config.h"
 #include "vrf/image/exr.h"
 #include "vrf/image/png.h"
+#include "vrf/io/mesh_counts.h"
 #include "vrf/io/mesh_files.h"
 #include "vrf/parallel/compositing.h"
 #include "vrf/render/scene_input.h"
@@ -130,6 +131,28 @@ void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOpt
   };
   if (scene.input.generator.empty() && !scene.input.file.empty())
     addMesh(resolveInputPath(options.sceneDirectory, scene.input.file));
+  // The first file of the sequence: the mesh file, or with a generator the first timestep. Every
+  // timestep must declare its counts (io::peekMeshCounts reads only the head).
+  std::optional<fs::path> firstFile;
+  if (scene.input.generator.empty() && !scene.input.file.empty())
+    firstFile = resolveInputPath(options.sceneDirectory, scene.input.file);
+  std::optional<io::MeshCounts> firstCounts;
+  const auto checkCounts = [&](const fs::path& path) {
+    if (!firstFile) firstFile = path;
+    if (!firstCounts) firstCounts = io::peekMeshCounts(*firstFile);
+    if (path == *firstFile) return;
+    const io::MeshCounts counts = io::peekMeshCounts(path);
+    const auto differ = [&](const std::optional<std::uint64_t>& a, const std::optional<std::uint64_t>& b,
+                            const char* what) {
+      if (a && b && *a != *b)
+        throwInputError(path.string(), "input.timesteps",
+                        "the timestep has " + std::to_string(*b) + " " + what + ", the first file " +
+                            firstFile->string() + " has " + std::to_string(*a) +
+                            "; every timestep must have the first file's mesh");
+    };
+    differ(firstCounts->nodes, counts.nodes, "nodes");
+    differ(firstCounts->cells, counts.cells, "cells");
+  };
   for (const std::string& step : scene.input.timesteps) {
     const fs::path path = resolveInputPath(options.sceneDirectory, step);
     // Every timestep is checked before the first frame renders, so that a missing one does not
@@ -138,6 +161,7 @@ void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOpt
     if (!fs::exists(path, error)) throwInputError(path.string(), "input.timesteps", "the timestep file does not exist");
     if (!fs::is_regular_file(path, error)) throwInputError(path.string(), "input.timesteps", "is not a regular file");
     if (!std::ifstream(path, std::ios::binary)) throwInputError(path.string(), "input.timesteps", "cannot be read");
+    checkCounts(path);
     addMesh(path);
   }
 

@@ -132,11 +132,10 @@ TEST(InfoClaims, VtuPastThe32BitLimitFailsFastWithTheDocumentedMessage) {
   fs::remove_all(dir);
 }
 
-// DISABLED: fails today. A binary legacy file whose POINTS count is past the limit and whose
-// bytes are all there (a sparse file) makes `vrf info` allocate the points before any limit
-// check: "vrf: internal error: out of memory", exit 2 (io/vtk_legacy_reader.cpp reads the values,
-// MeshBuilder checks the count afterwards). Enable once the reader checks the count first.
-TEST(InfoClaims, DISABLED_LegacyPastThe32BitLimitFailsWithTheDocumentedMessage) {
+// A binary legacy file whose POINTS count is past the limit and whose bytes are all there (a
+// sparse file): the reader checks the count its head declares before reading the file, instead
+// of failing in the allocator ("vrf: internal error: out of memory", exit 2).
+TEST(InfoClaims, LegacyPastThe32BitLimitFailsWithTheDocumentedMessage) {
   const fs::path dir = test::makeTempDirectory("info-legacy-limit");
   const fs::path file = dir / "big.vtk";
   const std::uint64_t points = 1ull << 32;

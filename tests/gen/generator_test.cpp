@@ -299,6 +299,26 @@ TEST(Generator, InMemoryMeshCarriesExactFieldsAtStoredNodes) {
   EXPECT_TRUE(mesh::validateMesh(m).clean());
 }
 
+TEST(Generator, Float32PositionsAreRoundedInEveryComponent) {
+  // Each component of Dataset::position() is the stored float coordinate, exactly: the fields are
+  // evaluated where the points are stored. Before, Release rounded only z.
+  GenerateOptions o;
+  o.flow = "abc";
+  o.resolution = std::array<int, 3>{6, 5, 4};
+  o.jitter = 0.12;
+  const Dataset dataset(o);
+  const mesh::HexMesh m = dataset.toMesh();
+  std::size_t unrounded = 0;
+  for (std::size_t n = 0; n < m.nodeCount(); ++n) {
+    const Vec3d p = dataset.position(n);
+    for (int i = 0; i < 3; ++i) {
+      const volatile float f = static_cast<float>(p[i]);
+      if (static_cast<double>(f) != p[i] || static_cast<double>(m.points[n][i]) != p[i]) ++unrounded;
+    }
+  }
+  EXPECT_EQ(unrounded, 0u) << "of " << 3 * m.nodeCount() << " components";
+}
+
 TEST(Generator, StoredAbcFieldsMatchTheFormulaWrittenHere) {
   // ABC flow with A = sqrt 3, B = sqrt 2, C = 1 (vrf-model.md 4.8), evaluated here, not by the
   // flow under test, at the stored float position. Two roundings separate the stored value from

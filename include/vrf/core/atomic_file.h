@@ -71,7 +71,13 @@ class AtomicOutputFile {
   bool committed_ = false;
 };
 
-/// Reads a whole file into memory; throws InputError("<path>: cannot open: <reason>") on failure.
+/// InputError "<path>: not a regular file (a FIFO); inputs must be regular files" unless `path`
+/// is a regular file (symbolic links followed), or "<path>: cannot open: <reason>" when it does
+/// not exist. io::requireRegularFile is this rule.
+void requireRegularInputFile(const std::filesystem::path& path);
+
+/// Reads a whole file into memory after requireRegularInputFile (a FIFO or device is refused
+/// before it is opened); throws InputError("<path>: cannot open: <reason>") on failure.
 std::string readWholeFile(const std::filesystem::path& path);
 
 }  // namespace vrf
