@@ -280,19 +280,14 @@ TEST(Generator, InMemoryMeshCarriesExactFieldsAtStoredNodes) {
   ASSERT_NE(gradient, nullptr);
   EXPECT_EQ(velocity->components, 3);
   EXPECT_EQ(gradient->components, 9);
-  // Not bitwise, and now the cause is known: Dataset::position() rounds the node to float with
-  // x.cast<float>().cast<double>(), but the Release build (GCC 12 -O3, Eigen 3.4) drops the round
-  // trip for the x and y components (objdump of Dataset::position: one cvtsd2ss/cvtss2sd pair, for
-  // z only). The fields are therefore evaluated at the unrounded x, y while the points are stored
-  // rounded: the difference is |J|·(half a float ulp of the position) plus the float rounding of
-  // the value. StoredAbcFieldsMatchTheFormulaWrittenHere bounds exactly that against a formula
-  // written in the test; here the flow under test only checks which array holds what.
+  // Bitwise: Dataset::position() rounds every component to the stored float, so the fields are
+  // evaluated at the stored point (Float32PositionsAreRoundedInEveryComponent).
   for (std::size_t n = 0; n < m.nodeCount(); n += 7) {
     const Vec3d x = m.points[n].cast<double>();
     const Vec3d u = dataset.flow().velocity(x);
     const Mat3d j = dataset.flow().gradient(x);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(velocity->at(n, c), u[c], 1e-5);
-    for (int c = 0; c < 9; ++c) EXPECT_NEAR(gradient->at(n, c), j(c / 3, c % 3), 1e-4);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(velocity->at(n, c), static_cast<float>(u[c]));
+    for (int c = 0; c < 9; ++c) EXPECT_EQ(gradient->at(n, c), static_cast<float>(j(c / 3, c % 3)));
   }
   // Height Gamma*d = 1 with default Gamma 8 and d = 0.125.
   EXPECT_NEAR(m.bounds().upper.z(), 1.0f, 1e-6f);
@@ -321,11 +316,9 @@ TEST(Generator, Float32PositionsAreRoundedInEveryComponent) {
 
 TEST(Generator, StoredAbcFieldsMatchTheFormulaWrittenHere) {
   // ABC flow with A = sqrt 3, B = sqrt 2, C = 1 (vrf-model.md 4.8), evaluated here, not by the
-  // flow under test, at the stored float position. Two roundings separate the stored value from
-  // that: the value's own to float (2^-24·|v| <= 2^-24·(A + B + C)), and the node's, since the
-  // field is evaluated at the unrounded node (see InMemoryMeshCarriesExactFieldsAtStoredNodes):
-  // |x - float(x)| <= 2^-24·2π per component, times a derivative of at most A + B + C summed over
-  // the components (the same bound holds for the gradient's derivatives).
+  // flow under test, at the stored float position. The field is evaluated at that very point
+  // (Float32PositionsAreRoundedInEveryComponent), so one rounding separates the stored value
+  // from the formula: the value's own to float, 2^-24·|v| <= 2^-24·(A + B + C).
   GenerateOptions o;
   o.flow = "abc";
   o.resolution = std::array<int, 3>{6, 5, 4};
@@ -337,7 +330,7 @@ TEST(Generator, StoredAbcFieldsMatchTheFormulaWrittenHere) {
   ASSERT_NE(velocity, nullptr);
   ASSERT_NE(gradient, nullptr);
   const double a = std::sqrt(3.0), b = std::sqrt(2.0), c = 1.0;
-  const double bound = 0x1p-24 * (a + b + c) * (1.0 + 2.0 * std::numbers::pi) * 1.01;
+  const double bound = 0x1p-24 * (a + b + c) * 1.01;
   for (std::size_t n = 0; n < m.nodeCount(); ++n) {
     const double x = m.points[n].x(), y = m.points[n].y(), z = m.points[n].z();
     const double u[3] = {a * std::sin(z) + c * std::cos(y), b * std::sin(x) + a * std::cos(z),
