@@ -93,7 +93,9 @@ TEST(RenderJob, AFailureAfterTheFirstFrameKeepsItAndSaysSo) {
   g.flow = "linear";
   g.resolution = std::array<int, 3>{4, 4, 4};
   io::writeVtu(gen::generateMesh(g), dir / "t0.vtu");
-  g.resolution = std::array<int, 3>{5, 4, 4};
+  // The same counts (the pre-flight header check passes) but moved nodes: found only when the
+  // second timestep loads, after the first frame is written.
+  g.jitter = 0.2;
   io::writeVtu(gen::generateMesh(g), dir / "t1.vtu");
   SceneDesc scene = parseScene(R"({"input": {"file": "t0.vtu", "timesteps": ["t1.vtu"]},
                                    "image": {"width": 12, "height": 12, "png": false}})",
@@ -156,6 +158,8 @@ TEST(RenderJob, TimestepsReuseTheMeshAndRejectADifferentOne) {
   io::writeVtu(first, dir / "t0.vtu");
   g.parameters["J0"] = "0,2,0,0,0,0,0,0,0";
   io::writeVtu(gen::generateMesh(g), dir / "t1.vtu");
+  g.jitter = 0.2;
+  io::writeVtu(gen::generateMesh(g), dir / "moved.vtu");
   g.resolution = std::array<int, 3>{5, 4, 4};
   io::writeVtu(gen::generateMesh(g), dir / "other.vtu");
   SceneDesc scene = parseScene(R"({"input": {"file": "t0.vtu", "timesteps": ["t1.vtu"]},
@@ -165,12 +169,23 @@ TEST(RenderJob, TimestepsReuseTheMeshAndRejectADifferentOne) {
   options.quiet = true;
   options.sceneDirectory = dir;
   EXPECT_EQ(runRenderJob(scene, options).exrFiles.size(), 2u);
+  // Other counts: refused by the pre-flight header check, before any frame renders.
   scene.input.timesteps = {"other.vtu"};
   try {
     runRenderJob(scene, options);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("other.vtu: mesh: differs from the first timestep"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("other.vtu: input.timesteps: the timestep has 150 nodes, the first file "),
+              std::string::npos)
+        << e.what();
+  }
+  // The same counts, other node positions: refused when the timestep loads.
+  scene.input.timesteps = {"moved.vtu"};
+  try {
+    runRenderJob(scene, options);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("moved.vtu: mesh: differs from the first timestep"), std::string::npos) << e.what();
   }
   fs::remove_all(dir);
 }
