@@ -95,7 +95,7 @@ TEST(RenderJob, AFailureAfterTheFirstFrameKeepsItAndSaysSo) {
   io::writeVtu(gen::generateMesh(g), dir / "t0.vtu");
   // The same counts (the pre-flight header check passes) but moved nodes: found only when the
   // second timestep loads, after the first frame is written.
-  g.jitter = 0.2;
+  g.jitter = 0.1;
   io::writeVtu(gen::generateMesh(g), dir / "t1.vtu");
   SceneDesc scene = parseScene(R"({"input": {"file": "t0.vtu", "timesteps": ["t1.vtu"]},
                                    "image": {"width": 12, "height": 12, "png": false}})",
@@ -158,7 +158,7 @@ TEST(RenderJob, TimestepsReuseTheMeshAndRejectADifferentOne) {
   io::writeVtu(first, dir / "t0.vtu");
   g.parameters["J0"] = "0,2,0,0,0,0,0,0,0";
   io::writeVtu(gen::generateMesh(g), dir / "t1.vtu");
-  g.jitter = 0.2;
+  g.jitter = 0.1;
   io::writeVtu(gen::generateMesh(g), dir / "moved.vtu");
   g.resolution = std::array<int, 3>{5, 4, 4};
   io::writeVtu(gen::generateMesh(g), dir / "other.vtu");
