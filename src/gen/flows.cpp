@@ -336,7 +336,8 @@ class ToyCasesFlow final : public Flow {
 class ParameterReader {
  public:
   ParameterReader(const FlowInfo& info, const FlowParameters& given) : info_(info), given_(given) {
-    for (const auto& [name, value] : given) {
+    for (const auto& entry : given) {
+      const std::string& name = entry.first;  // a plain reference: clang 14 cannot capture a structured binding
       const bool known = std::any_of(info.parameters.begin(), info.parameters.end(),
                                      [&](const FlowParameterInfo& p) { return p.name == name; });
       if (!known) fail(name, "unknown parameter (accepted: " + acceptedList() + ")");
