@@ -63,10 +63,10 @@ for target in "${fuzz_targets[@]}"; do
     scene_fuzz) cp scenes/*.json tests/data/regression/*.json "$work"/ ;;
     camera_file_fuzz) cp tests/fuzz/seeds/camera_file/*.session tests/fuzz/seeds/camera_file/*.pvcc \
                          tests/fuzz/seeds/camera_file/*.json "$work"/ ;;
-    *) echo "fuzz: $target has no seed rule in tools/test.sh"; exit 1 ;;
     png_fuzz) cp "$seeds"/*.png "$work"/ ;;
     tiff_fuzz) cp "$seeds"/*.tif "$work"/ ;;
     ppm_fuzz) cp "$seeds"/*.ppm "$work"/ ;;
+    *) echo "fuzz: $target has no seed rule in tools/test.sh"; exit 1 ;;
   esac
   if [ -z "$(ls -A "$work")" ]; then echo "fuzz: $target has no seeds"; exit 1; fi
   echo "fuzz: $target for ${seconds}s from $(ls "$work" | wc -l) seeds"
