@@ -16,12 +16,6 @@
 namespace vrf::io {
 namespace {
 
-std::string lowerExtension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
 /// Up to kPeekHeadBytes of a regular file; nullopt for anything else (a FIFO is not opened).
 std::optional<std::string> readHead(const std::filesystem::path& path) {
   std::error_code error;

@@ -15,12 +15,6 @@
 namespace vrf::io {
 namespace {
 
-std::string lowerExtension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
 /// A legacy file is read whole before it is parsed: the counts its head declares are checked
 /// against the 32-bit limits and the memory budget first, so that a file past them fails with
 /// its message instead of in the allocator.
@@ -43,6 +37,12 @@ void checkLegacyHead(const std::filesystem::path& path, const ReadLimits& limits
 }
 
 }  // namespace
+
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
 
 bool isPartitionedMeshPath(const std::filesystem::path& path) { return lowerExtension(path) == ".pvtu"; }
 

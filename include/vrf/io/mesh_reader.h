@@ -28,6 +28,9 @@ struct LoadedMesh {
 /// True for a ".pvtu" path (any case): a partitioned file whose pieces can be read separately.
 bool isPartitionedMeshPath(const std::filesystem::path& path);
 
+/// The extension of `path`, lower-cased (".vtu"): how the readers tell the formats apart.
+std::string lowerExtension(const std::filesystem::path& path);
+
 /// Reads `path` (format chosen by extension), validates it and applies the policy.
 /// Throws InputError with "<file>: <place>: <what>" on any problem, a path that is not a
 /// regular file (a FIFO would block forever) and a file that would pass the memory budget
