@@ -75,10 +75,10 @@ for target in "${fuzz_targets[@]}"; do
   executions=$(sed -n 's/^stat::number_of_executed_units: *\([0-9]*\).*/\1/p' "build/fuzz/$target.log" | tail -1)
   echo "fuzz: $target executed ${executions:-0} inputs"
   # The EXR seeds are whole 64 x 64 float frames whose decode under ASan takes tens of
-  # milliseconds at first (measured 178 inputs in the first 10 s, 3 to 21 per second): a tenth of
-  # the minimum is asked of that target.
+  # milliseconds at first (measured 178 and, on a loaded machine, 74 inputs in the first 10 s):
+  # a fiftieth of the minimum is asked of that target.
   required=$min_executions
-  [ "$target" = exr_fuzz ] && required=$((min_executions / 10))
+  [ "$target" = exr_fuzz ] && required=$((min_executions / 50))
   if [ "${executions:-0}" -lt "$required" ]; then
     tail -20 "build/fuzz/$target.log"
     echo "fuzz: $target executed ${executions:-0} inputs, fewer than $required"
