@@ -209,7 +209,8 @@ void runCompare(const CompareOptions& o) {
   if (diff) writeDiff(a.image, b.image, o, plan, *diff);
   const std::vector<std::string> failed = failures(metrics, o);
   if (o.json)
-    std::cout << toJson(metrics, o, a, b, failed).dump(2) << "\n";
+    // Array and file names are bytes from the input: any that are not UTF-8 print as U+FFFD.
+    std::cout << toJson(metrics, o, a, b, failed).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   else
     printText(metrics, o, a, b, failed);
   std::cout.flush();

@@ -217,7 +217,8 @@ void registerInfoCommand(CLI::App& app) {
     const std::uint64_t budget = io::defaultReadLimits().memoryBudgetBytes;
     info["memory_budget_bytes"] = budget;
     if (options->json) {
-      std::cout << info.dump(2) << "\n";
+    // Array and file names are bytes from the input: any that are not UTF-8 print as U+FFFD.
+      std::cout << info.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     } else {
       printText(info);
       std::cout << "  memory budget: " << io::describeBytes(budget) << " (--max-memory)\n";

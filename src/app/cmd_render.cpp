@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "read_limit_options.h"
 #include "vrf/io/input_file.h"
+#include "vrf/json/strict_parser.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/parallel/mpi_communicator.h"
@@ -32,6 +33,15 @@ struct RenderOptions {
   std::string timings;
 };
 
+/// `path` as a JSON string for a scene override. Linux names are bytes, but a scene is JSON,
+/// which is UTF-8 (and is copied into the EXR header): a name that is not is refused here, by
+/// the option that gave it.
+std::string jsonPath(const std::string& path, const std::string& option) {
+  if (const std::size_t bad = json::firstInvalidUtf8(path); bad != std::string::npos)
+    throwInputError("vrf render", option, "byte " + std::to_string(bad + 1) + " of the path is not UTF-8: " + json::printable(path));
+  return nlohmann::json(path).dump();
+}
+
 void runRender(const RenderOptions& o) {
   std::string text, source;
   std::filesystem::path directory = ".";
@@ -44,7 +54,7 @@ void runRender(const RenderOptions& o) {
     text = render::defaultSceneJson();
     source = "default scene";
   } else if (!o.input.empty()) {
-    text = nlohmann::json{{"input", o.input}}.dump();
+    text = "{\"input\": " + jsonPath(o.input, "--input") + "}";
     source = "command line";
   } else {
     throwInputError("vrf render", "", "give a scene file, --input FILE or --default-scene");
@@ -52,8 +62,8 @@ void runRender(const RenderOptions& o) {
   std::vector<std::string> overrides;
   // A path typed on the command line means the current directory, not the scene file's.
   if (!o.scene.empty() && !o.input.empty())
-    overrides.push_back("input=" + nlohmann::json(std::filesystem::absolute(o.input).string()).dump());
-  if (!o.output.empty()) overrides.push_back("output=" + nlohmann::json(o.output).dump());
+    overrides.push_back("input=" + jsonPath(std::filesystem::absolute(o.input).string(), "--input"));
+  if (!o.output.empty()) overrides.push_back("output=" + jsonPath(o.output, "-o"));
   if (o.threads >= 0) overrides.push_back("threads=" + std::to_string(o.threads));
   overrides.insert(overrides.end(), o.sets.begin(), o.sets.end());
   const render::SceneDesc scene = render::parseScene(text, source, overrides);

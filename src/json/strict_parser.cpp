@@ -201,6 +201,42 @@ std::string printable(std::string_view text) {
   return out;
 }
 
+std::size_t firstInvalidUtf8(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    if (lead < 0x80) {
+      ++i;
+      continue;
+    }
+    // Unicode's table of well-formed sequences: the lead byte fixes the length and the range of
+    // the second byte (which is where overlong forms, surrogates and > U+10FFFF are excluded).
+    std::size_t length = 0;
+    unsigned char secondLow = 0x80, secondHigh = 0xbf;
+    if (lead >= 0xc2 && lead <= 0xdf) {
+      length = 2;
+    } else if (lead >= 0xe0 && lead <= 0xef) {
+      length = 3;
+      if (lead == 0xe0) secondLow = 0xa0;
+      if (lead == 0xed) secondHigh = 0x9f;
+    } else if (lead >= 0xf0 && lead <= 0xf4) {
+      length = 4;
+      if (lead == 0xf0) secondLow = 0x90;
+      if (lead == 0xf4) secondHigh = 0x8f;
+    } else {
+      return i;
+    }
+    if (i + length > text.size()) return i;
+    for (std::size_t k = 1; k < length; ++k) {
+      const auto byte = static_cast<unsigned char>(text[i + k]);
+      const unsigned char low = k == 1 ? secondLow : 0x80, high = k == 1 ? secondHigh : 0xbf;
+      if (byte < low || byte > high) return i;
+    }
+    i += length;
+  }
+  return std::string_view::npos;
+}
+
 std::string lineColumn(std::string_view text, std::size_t offset) {
   std::size_t line = 1, column = 1;
   for (std::size_t i = 0; i < offset && i < text.size(); ++i) {

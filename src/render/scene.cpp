@@ -126,6 +126,10 @@ std::vector<std::array<double, 2>> readOpacityPoints(const Json& v, const Object
 
 /// Sets json[a][b]... = value for a dotted key.
 void applyOverride(Json& root, const std::string& assignment, const std::string& source) {
+  // The document is serialised into the EXR header, and JSON text is UTF-8: a byte that is not
+  // would make that fail far from its cause. (Parsed values are checked by the parser itself.)
+  if (const std::size_t bad = json::firstInvalidUtf8(assignment); bad != std::string::npos)
+    throwInputError(source, "--set", "byte " + std::to_string(bad + 1) + " of the argument is not UTF-8");
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throwInputError(source, "--set " + assignment, "expected key=value");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -54,6 +55,16 @@ TEST_F(SceneCli, DuplicateKeysAndNulPathsAreRefused) {
   expectOneLineError(runVrf({"render", dup}), dup, "input: duplicate key (at line 1, column 2 and at line 2, column 2)");
   const std::string nul = write("nul.json", R"({"input": "mesh\u0000.vtu"})");
   expectOneLineError(runVrf({"render", nul}), nul, "mesh\\u0000.vtu");
+}
+
+TEST_F(SceneCli, PathsThatAreNotUtf8AreRefusedByTheirOption) {
+  // A Linux name may be any bytes, but the scene (and the EXR header's copy) is JSON: this used
+  // to exit 2 with nlohmann's "invalid UTF-8 byte" as an internal error.
+  const std::string output = dir_ + "/o\xa1.exr";
+  const auto r = runVrf({"render", "--default-scene", "-o", output, "--quiet"});
+  expectOneLineError(r, "vrf render", "-o: byte " + std::to_string(dir_.size() + 3) + " of the path is not UTF-8");
+  EXPECT_FALSE(std::filesystem::exists(output));
+  expectOneLineError(runVrf({"render", "--input", dir_ + "/m\xff.vtu"}), "vrf render", "--input: byte");
 }
 
 TEST_F(SceneCli, EmptyPvccProxyIsRefused) {

@@ -75,5 +75,19 @@ TEST(StrictParser, PrintableEscapesControlCharacters) {
   EXPECT_EQ(lineColumn("ab\ncd", 4), "line 2, column 2");
 }
 
+// Expected offsets from Unicode's table of well-formed UTF-8 byte sequences (Table 3-7).
+TEST(StrictParser, FirstInvalidUtf8FollowsUnicodesTable) {
+  const auto npos = std::string_view::npos;
+  EXPECT_EQ(firstInvalidUtf8("plain"), npos);
+  EXPECT_EQ(firstInvalidUtf8("\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80 \xf4\x8f\xbf\xbf"), npos);  // é € 😀 U+10FFFF
+  EXPECT_EQ(firstInvalidUtf8("ab\xa1"), 2u);              // stray continuation byte
+  EXPECT_EQ(firstInvalidUtf8("\xc0\xaf"), 0u);           // overlong '/'
+  EXPECT_EQ(firstInvalidUtf8("x\xe0\x80\xaf"), 1u);     // overlong three-byte form
+  EXPECT_EQ(firstInvalidUtf8("\xed\xa0\x80"), 0u);      // surrogate U+D800
+  EXPECT_EQ(firstInvalidUtf8("\xf4\x90\x80\x80"), 0u); // U+110000
+  EXPECT_EQ(firstInvalidUtf8("\xf5\x80\x80\x80"), 0u);
+  EXPECT_EQ(firstInvalidUtf8("ok\xe2\x82"), 2u);         // truncated at the end
+}
+
 }  // namespace
 }  // namespace vrf::json

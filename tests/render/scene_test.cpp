@@ -141,6 +141,14 @@ TEST(Scene, PathsWithNulAreRefusedInOneLine) {
             "s.json: input.timesteps: must not contain a NUL character (a name or path ends there), got \"t\\u0000\"");
 }
 
+TEST(Scene, OverridesThatAreNotUtf8AreRefused) {
+  // Found by scene_fuzz: such a key reached the serialisation for the EXR header and escaped as a
+  // library exception. Scene files themselves are checked by the parser.
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu"})", {"image.w\xa1=3"}), "s.json: --set: byte 8 of the argument is not UTF-8");
+  EXPECT_EQ(errorOf(R"({"input": "m.vtu"})", {"output=o\xc0\xaf.exr"}), "s.json: --set: byte 9 of the argument is not UTF-8");
+  EXPECT_EQ(errorOf("{\"input\": \"m\xa1.vtu\"}").rfind("s.json: byte ", 0), 0u);
+}
+
 TEST(Scene, CameraDistanceOverflowIsReportedAsSuch) {
   // 1e308 is a finite double, but its distance to the focal point is not: this used to surface
   // as "view_up must not be parallel" when the camera normalised the view direction to zero.

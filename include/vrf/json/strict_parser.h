@@ -31,6 +31,12 @@ std::optional<Json> parseStrictIfJson(std::string_view text, std::string_view so
 /// user input stays one printable line.
 std::string printable(std::string_view text);
 
+/// Offset of the first byte of `text` that does not begin or continue a well-formed UTF-8
+/// sequence (overlong forms, surrogates and code points above U+10FFFF included), or npos if
+/// all of it is UTF-8. JSON text is UTF-8; a string built outside the parser (a `--set`
+/// argument) is checked with this before it enters a document that is later serialised.
+std::size_t firstInvalidUtf8(std::string_view text);
+
 /// "line L, column C" of byte `offset` in `text` (both counted from 1).
 std::string lineColumn(std::string_view text, std::size_t offset);
 
