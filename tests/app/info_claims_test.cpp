@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/file_text.h"
 #include "support/run_command.h"
 
 namespace vrf {
@@ -61,10 +62,7 @@ MeasuredRun runVrfMeasured(const std::vector<std::string>& arguments, std::uint6
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   run.maxResidentKb = usage.ru_maxrss;
-  std::ifstream in(errPath);
-  std::stringstream text;
-  text << in.rdbuf();
-  run.err = text.str();
+  run.err = test::readFileText(errPath);
   fs::remove_all(dir);
   return run;
 }

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <functional>
 #include <numbers>
 
 #include "support/error_capture.h"
+#include "support/file_text.h"
 
 #include "vrf/core/error.h"
 
@@ -297,6 +299,26 @@ TEST(CameraExchange, ReadsParaViewJsonAndPvcc) {
                                    "<Element index=\"0\" value=\"1\"/></Property></Proxy></PVCameraConfiguration>",
                                    "bad.pvcc"),
                InputError);
+}
+
+// A file ParaView itself wrote (tests/data/paraview/write_camera_pvcc.py sets the values, ParaView's
+// vtkSMCameraConfigurationWriter writes them): not a round trip through vrf's own writer.
+TEST(CameraExchange, ReadsAPvccParaViewWrote) {
+  const std::string path = std::string(VRF_TEST_SOURCE_DIR) + "/data/paraview/camera_saved_by_paraview.pvcc";
+  const std::string text = test::readFileText(path);
+  ASSERT_FALSE(text.empty()) << path;
+  const ParaViewCamera c = parseParaViewCamera(text, path);
+  expectVec(c.position, Vec3d(3, -4, 12), 0.0);
+  expectVec(c.focalPoint, Vec3d(0.5, 0.25, -1), 0.0);
+  expectVec(c.viewUp, Vec3d(0, 1, 0), 0.0);
+  EXPECT_EQ(c.viewAngle, 35.0);
+  EXPECT_EQ(c.parallelScale, 2.75);
+  EXPECT_TRUE(c.parallelProjection);
+  // vtkCamera's ParallelScale is half the viewport height in world units, as is vrf's.
+  const CameraDesc d = toCameraDesc(c, path);
+  EXPECT_EQ(d.projection, Projection::Orthographic);
+  EXPECT_EQ(d.parallelScale, 2.75);
+  expectVec(d.position - d.focalPoint, Vec3d(2.5, -4.25, 13), 0.0);
 }
 
 TEST(CameraExchange, WritersReadBackExactly) {

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/file_text.h"
 #include "support/temp_directory.h"
 #include "vrf/gen/generator.h"
 #include "vrf/image/exr.h"
@@ -35,13 +36,6 @@ namespace fs = std::filesystem;
 // 35.0 dB, 0.99901; the camera moved 0.05 along x: 37.5 dB, 0.99545.
 constexpr double kMinPsnr = 40.5;
 constexpr double kMinSsim = 0.9993;
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 image::Image prepared(const fs::path& path) {
   return image::prepareForComparison(image::readImageFile(path), image::fileSampleEncoding(path),
@@ -65,7 +59,7 @@ TEST(ParaViewImage, ProjectedTetraMatchesVrfRender) {
   gen::generateVtu(generate, mesh);
 
   const fs::path out = dir / "vrf.exr";
-  SceneDesc scene = parseScene(readText(sceneFile), sceneFile.string(),
+  SceneDesc scene = parseScene(test::readFileText(sceneFile), sceneFile.string(),
                                {"output=\"" + out.string() + "\"", "image.png=false"});
   scene.input = InputDesc{};
   scene.input.file = mesh.string();

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/file_text.h"
 #include "support/run_command.h"
 #include "vrf/image/exr.h"
 #include "vrf/render/render_job.h"
@@ -35,13 +36,6 @@ const fs::path& regressionDirectory() {
   return dir;
 }
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 class RegressionImage : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(RegressionImage, MatchesStoredImage) {
@@ -53,7 +47,7 @@ TEST_P(RegressionImage, MatchesStoredImage) {
   const fs::path dir = test::makeTempDirectory("regression");
   const fs::path out = dir / (name + ".exr");
   // The same overrides as tools/update-regression-images.sh passes to vrf render.
-  SceneDesc scene = parseScene(readText(sceneFile), sceneFile.string(),
+  SceneDesc scene = parseScene(test::readFileText(sceneFile), sceneFile.string(),
                                {"output=\"" + out.string() + "\"", "image.png=false", "image.width=64",
                                 "image.height=64"});
   RenderJobOptions options;

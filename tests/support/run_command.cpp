@@ -1,5 +1,7 @@
 #include "support/run_command.h"
 
+#include "support/file_text.h"
+
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,13 +14,6 @@
 
 namespace vrf::test {
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 }  // namespace
 
@@ -46,8 +41,8 @@ CommandResult runCommand(const std::string& program, const std::vector<std::stri
   ::waitpid(pid, &status, 0);
   CommandResult result;
   result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = slurp(outPath);
-  result.err = slurp(errPath);
+  result.out = readFileText(outPath);
+  result.err = readFileText(errPath);
   std::filesystem::remove_all(dir);
   return result;
 }
