@@ -18,6 +18,7 @@
 
 #include "vrf/accel/hex_intersect.h"
 #include "vrf/core/error.h"
+#include "vrf/core/fork_join_ordering.h"
 #include "vrf/core/parallel.h"
 
 namespace vrf::accel {
@@ -48,6 +49,8 @@ struct BoxBvh::Impl {
   double buildSeconds = 0.0;
   std::mutex errorMutex;
   std::string firstError;
+  /// Embree calls boundsCallback on its own (uninstrumented) worker threads during the build.
+  ForkJoinOrdering buildOrdering;
 
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
@@ -83,7 +86,8 @@ bool onEmbreeMemory(void* user, ssize_t bytes, bool /*post*/) {
 }
 
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
-  const auto* impl = static_cast<const BoxBvh::Impl*>(args->geometryUserPtr);
+  auto* impl = static_cast<BoxBvh::Impl*>(args->geometryUserPtr);
+  impl->buildOrdering.taskStarts();
   const Bounds3f box = impl->boundsFunction(impl->boundsUser, args->primID);
   RTCBounds* out = args->bounds_o;
   out->lower_x = box.lower.x() - impl->pad;
@@ -92,6 +96,7 @@ void boundsCallback(const RTCBoundsFunctionArguments* args) {
   out->upper_x = box.upper.x() + impl->pad;
   out->upper_y = box.upper.y() + impl->pad;
   out->upper_z = box.upper.z() + impl->pad;
+  impl->buildOrdering.taskEnds();
 }
 
 /// The intersect context extended with the visitor; Embree guarantees this pointer reaches the
@@ -187,7 +192,9 @@ BoxBvh::BoxBvh(std::uint32_t count, BoxBoundsFunction boxBounds, const void* use
   impl.check("creating the scene");
 
   const auto start = std::chrono::steady_clock::now();
+  impl.buildOrdering.fork();
   rtcCommitScene(impl.scene);
+  impl.buildOrdering.join();
   impl.buildSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   impl.check("building the BVH");
