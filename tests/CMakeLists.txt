@@ -108,3 +108,9 @@ if(VRF_FUZZ)
     target_link_libraries(${fuzz_name} PRIVATE vrf::interchange)
   endforeach()
 endif()
+
+# The TSan stage's proof that it can fail (tools/test.sh): a race TSan must report.
+if(VRF_SANITIZE STREQUAL "thread")
+  add_executable(tsan_race_canary tsan/race_canary.cpp)
+  target_link_libraries(tsan_race_canary PRIVATE vrf::core)
+endif()

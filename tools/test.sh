@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: set up, build Release and run every test (ctest, MPI tests included);
-# rebuild every module's tests under AddressSanitizer + UBSan and run them;
+# rebuild every module's tests under AddressSanitizer + UBSan and run them; run the threaded
+# ones under ThreadSanitizer;
 # build the libFuzzer targets (clang) and run each for a bounded time over the malformed corpus.
 # Usage: tools/test.sh [--quick]   (--quick: the Release tests only)
 set -euo pipefail
@@ -38,6 +39,29 @@ for t in "${asan_tests[@]}"; do
     "build/asan/tests/$t" --gtest_brief=1
 done
 echo "asan: ${#asan_tests[@]} test programs passed"
+
+# ThreadSanitizer: the tests whose work runs on several threads (TBB loops, Embree's build, the
+# in-process MPI ranks of the local communicator). Debian's libtbb and libembree3 are not
+# instrumented: vrf states the ordering of its hand-overs to them (core/fork_join_ordering.h) and
+# tools/tsan.supp suppresses the libraries' own. First a deliberate race between two loop bodies
+# must be reported, or the stage proves nothing.
+cmake --preset tsan >/dev/null
+tsan_tests=(thread_determinism_test local_communicator_test binary_swap_test cell_exchange_test
+            domain_loading_test gradient_test)
+cmake --build --preset tsan -j "$(nproc)" --target tsan_race_canary "${tsan_tests[@]}"
+export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tools/tsan.supp"
+if build/tsan/tests/tsan_race_canary > build/tsan/race_canary.log 2>&1 ||
+   ! grep -q "WARNING: ThreadSanitizer: data race" build/tsan/race_canary.log; then
+  cat build/tsan/race_canary.log
+  echo "tsan: the deliberate race of tests/tsan/race_canary.cpp was not reported"
+  exit 1
+fi
+for t in "${tsan_tests[@]}"; do
+  echo "tsan: $t"
+  "build/tsan/tests/$t" --gtest_brief=1
+done
+unset TSAN_OPTIONS
+echo "tsan: the canary's race reported; ${#tsan_tests[@]} test programs race-free"
 
 # Fuzzing: each target runs for FUZZ_SECONDS over a copy of its seeds. A copy that fails stops
 # the run (a silent `|| true` once fuzzed an empty corpus), and every target must execute at
