@@ -11,6 +11,7 @@
 #include "vrf/io/pvtu_reader.h"
 #include "vrf/io/vtk_legacy_reader.h"
 #include "vrf/io/vtu_reader.h"
+#include "vrf/io/vtk_xml_structured_reader.h"
 
 namespace vrf::io {
 namespace {
@@ -52,13 +53,22 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
     if (format) *format = "pvtu";
     return readPvtu(path, limits);
   }
-  if (ext != ".vtk" && ext != ".vtu")
-    throwInputError(path.string(), "", "unknown mesh format '" + ext + "' (expected .vtk, .vtu or .pvtu)");
+  if (isParallelXmlStructuredPath(path)) {
+    if (format) *format = ext.substr(1);
+    return readParallelVtkXmlStructured(path, limits);
+  }
+  if (ext != ".vtk" && ext != ".vtu" && !isXmlStructuredPath(path))
+    throwInputError(path.string(), "", "unknown mesh format '" + ext +
+                                           "' (expected .vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr or .pvti)");
   if (ext == ".vtk") checkLegacyHead(path, limits);
   const std::string bytes = readInputFile(path);
   if (ext == ".vtu") {
     if (format) *format = "vtu";
     return parseVtu(bytes, path.string(), limits.memoryBudgetBytes);
+  }
+  if (isXmlStructuredPath(path)) {
+    if (format) *format = ext.substr(1);
+    return parseVtkXmlStructured(bytes, path.string(), limits.memoryBudgetBytes);
   }
   bool binary = false;
   mesh::HexMesh mesh = parseVtkLegacy(bytes, path.string(), &binary, limits.memoryBudgetBytes);

@@ -4,10 +4,10 @@
 #include <bit>
 #include <cstring>
 #include <pugixml.hpp>
-#include <unordered_map>
 
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
+#include "vrf/io/piece_paths.h"
 #include "vrf/io/vtu_reader.h"
 #include "vrf/mesh/node_merge.h"
 
@@ -39,34 +39,12 @@ std::vector<std::filesystem::path> parsePvtuPieceList(std::string_view bytes, co
                     "type '" + std::string(type) + "' is not PUnstructuredGrid");
   const pugi::xml_node grid = root.child("PUnstructuredGrid");
   if (!grid) throwInputError(source, "VTKFile", "no <PUnstructuredGrid> element");
-  std::vector<std::filesystem::path> pieces;
-  // Lexically normal piece path -> its index: a piece named twice would be read and merged twice
-  // (a .pvtu naming one piece 100,000 times runs for minutes), so it is refused at once.
-  std::unordered_map<std::string, std::size_t> seen;
-  for (pugi::xml_node piece : grid.children("Piece")) {
-    const std::string_view name = piece.attribute("Source").value();
-    const std::string place = "Piece " + std::to_string(pieces.size()) + " (" + lineAt(bytes, piece.offset_debug()) + ")";
-    if (name.empty()) throwInputError(source, place, "missing Source");
-    const std::filesystem::path piecePath = std::filesystem::path(name).lexically_normal();
-    // A relative path whose normal form starts with ".." climbs out of the .pvtu's folder.
-    const bool outside = piecePath.is_absolute() || piecePath.has_root_name() ||
-                         (!piecePath.empty() && *piecePath.begin() == "..");
-    if (outside && !allowOutsidePieces)
-      throwInputError(source, place,
-                      "Source \"" + std::string(name) +
-                          "\" leaves the folder of the .pvtu; pieces must lie in it or below it "
-                          "(--allow-outside-pieces follows such paths)");
-    const std::filesystem::path resolved =
-        (piecePath.is_absolute() ? piecePath : path.parent_path() / piecePath).lexically_normal();
-    const auto [earlier, inserted] = seen.emplace(resolved.string(), pieces.size());
-    if (!inserted)
-      throwInputError(source, place,
-                      "Source \"" + std::string(name) + "\" names the same file as piece " +
-                          std::to_string(earlier->second) + "; every piece must be listed once");
-    pieces.push_back(resolved);
-  }
-  if (pieces.empty()) throwInputError(source, "PUnstructuredGrid", "no <Piece> element");
-  return pieces;
+  PiecePathList pieces(path, allowOutsidePieces);
+  for (pugi::xml_node piece : grid.children("Piece"))
+    pieces.add(piece.attribute("Source").value(),
+               "Piece " + std::to_string(pieces.paths().size()) + " (" + lineAt(bytes, piece.offset_debug()) + ")");
+  if (pieces.paths().empty()) throwInputError(source, "PUnstructuredGrid", "no <Piece> element");
+  return pieces.paths();
 }
 
 mesh::HexMesh readPvtu(const std::filesystem::path& path, const ReadLimits& limits) {
