@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "legacy_cursor.h"
+#include "legacy_structured.h"
 #include "vrf/core/error.h"
 #include "vrf/mesh/mesh_builder.h"
 
@@ -79,8 +80,11 @@ class LegacyParser {
     if (!equalsIgnoreCase(cursor_.requireToken("DATASET"), "DATASET"))
       cursor_.fail("expected DATASET after the file type");
     const std::string_view dataset = cursor_.requireToken("the DATASET type");
-    if (!equalsIgnoreCase(dataset, "UNSTRUCTURED_GRID"))
-      cursor_.fail("unsupported DATASET '" + std::string(dataset) + "' (vrf reads UNSTRUCTURED_GRID only)");
+    const std::optional<legacy::Dataset> kind = legacy::parseDataset(dataset);
+    if (!kind)
+      cursor_.fail("unsupported DATASET '" + std::string(dataset) +
+                   "' (vrf reads UNSTRUCTURED_GRID, STRUCTURED_GRID, RECTILINEAR_GRID and STRUCTURED_POINTS)");
+    if (*kind != legacy::Dataset::UnstructuredGrid) structured_.emplace(*kind, source_);
   }
 
   void readKeyword(std::string_view keyword) {
@@ -94,6 +98,16 @@ class LegacyParser {
   }
 
   void readGeometryKeyword(std::string_view keyword) {
+    if (structured_) {
+      if (structured_->readKeyword(keyword, cursor_)) {
+        skipMetadata(1);  // VTK 8+ writes METADATA after the coordinate arrays
+        return;
+      }
+      const bool points = equalsIgnoreCase(keyword, "POINTS") && structured_->storesPoints();
+      if (!points && !equalsIgnoreCase(keyword, "FIELD"))
+        cursor_.fail("unknown keyword '" + std::string(keyword) + "' in this structured DATASET (expected " +
+                     structured_->keywords() + ")");
+    }
     if (equalsIgnoreCase(keyword, "POINTS")) {
       readPoints();
     } else if (equalsIgnoreCase(keyword, "CELLS")) {
@@ -224,8 +238,11 @@ class LegacyParser {
   void startSection(Section section) {
     const bool point = section == Section::Point;
     const std::uint64_t count = cursor_.readCount(std::string(sectionName(section)) + " count");
-    if (point && !havePoints_) cursor_.fail("POINT_DATA before POINTS");
-    const std::uint64_t expected = point ? points_.size() : cellCount();
+    if (structured_ && !structured_->haveDimensions())
+      cursor_.fail(std::string(sectionName(section)) + " before DIMENSIONS");
+    if (point && !havePoints_ && !structured_) cursor_.fail("POINT_DATA before POINTS");
+    const std::uint64_t expected = structured_ ? (point ? structured_->nodeCount() : structured_->cellCount())
+                                               : point ? points_.size() : cellCount();
     if (count != expected)
       cursor_.fail(std::string(sectionName(section)) + " " + std::to_string(count) + " does not match the " +
                    std::to_string(expected) + (point ? " points" : " cells"));
@@ -414,6 +431,9 @@ class LegacyParser {
   }
 
   mesh::HexMesh build() {
+    if (structured_)
+      return structured_->build(std::move(points_), std::move(pointData_), std::move(cellData_), cursor_, source_,
+                                memory_);
     const std::size_t end = cursor_.position();
     if (!havePoints_) cursor_.failAtLine(end, "missing POINTS section");
     if (haveCells_ && !haveCellTypes_)
@@ -439,6 +459,8 @@ class LegacyParser {
 
   Cursor cursor_;
   std::string source_;
+  /// The geometry of a STRUCTURED_GRID, RECTILINEAR_GRID or STRUCTURED_POINTS dataset.
+  std::optional<legacy::StructuredGeometry> structured_;
   Section section_ = Section::None;
   std::uint64_t sectionTuples_ = 0;
   std::vector<Vec3f> points_;
