@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <optional>
+#include <utility>
 #include <pugixml.hpp>
 #include <vector>
 
@@ -292,18 +293,19 @@ mesh::HexMesh readParallelVtkXmlStructured(const std::filesystem::path& path, co
       throwInputError(source, place,
                       "the grid and the pieces before it already hold an estimated " + describeBytes(memory.bytes()) +
                           ", the memory budget of " + describeBytes(memory.budget()) + " (raise it with --max-memory)");
+    const std::string pieceSource = piecePath.string();  // outlives the parser, which refers to it
+    std::vector<std::pair<StructuredPiece, std::string>> read;
     try {
       // Each piece may spend what the grid and the pieces before it left of the budget.
-      StructuredXmlParser parser(bytes, piecePath.string(), memory.budget() - memory.bytes());
+      StructuredXmlParser parser(bytes, pieceSource, memory.budget() - memory.bytes());
       parser.parse(
           kind, [](const GridExtent&, MemoryEstimate&) {},
-          [&](StructuredPiece piece, const std::string& piecePlace) {
-            assembly.add(std::move(piece), piecePath.string() + ": " + piecePlace, false);
-          });
+          [&](StructuredPiece piece, const std::string& piecePlace) { read.emplace_back(std::move(piece), piecePlace); });
     } catch (const InputError& error) {
       // One line naming the parallel file, the piece, then the piece's own "<file>: <place>: <what>".
       throwInputError(source, "piece " + std::to_string(i), error.what());
     }
+    for (auto& [piece, piecePlace] : read) assembly.add(std::move(piece), place + " " + piecePlace, false);
   }
   return assembly.finish();
 }
