@@ -59,6 +59,8 @@ for target in "${fuzz_targets[@]}"; do
       # Files only: tests/corpus/vtu_pieces/ is a folder of pieces, copied file by file.
       find tests/corpus tests/data -type f \( -name '*.vtk' -o -name '*.vtu' -o -name '*.pvtu' \) \
         -exec cp {} "$work"/ \; ;;
+    vtk_xml_structured_fuzz)
+      find tests/corpus tests/data -type f \( -name '*.vts' -o -name '*.vtr' -o -name '*.vti' \) -exec cp {} "$work"/ \; ;;
     exr_fuzz) cp tests/data/regression/*.exr "$work"/ ;;
     scene_fuzz) cp scenes/*.json tests/data/regression/*.json tests/fuzz/seeds/scene/* "$work"/ ;;
     camera_file_fuzz) cp tests/fuzz/seeds/camera_file/*.session tests/fuzz/seeds/camera_file/*.pvcc \

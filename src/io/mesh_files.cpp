@@ -4,15 +4,19 @@
 #include "vrf/core/error.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/pvtu_reader.h"
+#include "vrf/io/vtk_xml_structured_reader.h"
 
 namespace vrf::io {
 
 std::vector<std::filesystem::path> meshFiles(const std::filesystem::path& path) {
   std::vector<std::filesystem::path> files{path};
   std::error_code error;
-  if (!isPartitionedMeshPath(path) || !std::filesystem::is_regular_file(path, error)) return files;
+  const bool structured = isParallelXmlStructuredPath(path);
+  if ((!isPartitionedMeshPath(path) && !structured) || !std::filesystem::is_regular_file(path, error)) return files;
   try {
-    const std::vector<std::filesystem::path> pieces = parsePvtuPieceList(readWholeFile(path), path);
+    const std::vector<std::filesystem::path> pieces = structured
+                                                          ? parseParallelStructuredPieceList(readWholeFile(path), path)
+                                                          : parsePvtuPieceList(readWholeFile(path), path);
     files.insert(files.end(), pieces.begin(), pieces.end());
   } catch (const InputError&) {
     // Reported by the reader, with its context, when the mesh is loaded.

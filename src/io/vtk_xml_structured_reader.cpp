@@ -246,11 +246,17 @@ mesh::HexMesh parseVtkXmlStructured(std::string_view bytes, const std::string& s
   return assembly->finish();
 }
 
-mesh::HexMesh readParallelVtkXmlStructured(const std::filesystem::path& path, const ReadLimits& limits) {
+namespace {
+
+/// What a .pvts/.pvtr/.pvti declares: its dataset type, whole extent and piece files.
+struct ParallelHeader {
+  const KindNames* kind = nullptr;
+  GridExtent whole;
+  std::vector<std::filesystem::path> pieces;
+};
+
+ParallelHeader parseParallelHeader(std::string_view text, const std::filesystem::path& path, bool allowOutsidePieces) {
   const std::string source = path.string();
-  const std::string text = readInputFile(path);
-  MemoryEstimate memory(limits.memoryBudgetBytes, source);
-  memory.add(saturatingProduct(text.size(), 2), "", "the file");
   pugi::xml_document document;
   const auto lineAt = [&](std::ptrdiff_t offset) {
     if (offset < 0) return std::string();
@@ -262,26 +268,47 @@ mesh::HexMesh readParallelVtkXmlStructured(const std::filesystem::path& path, co
   const pugi::xml_node root = document.child("VTKFile");
   if (!root) throwInputError(source, "", "no <VTKFile> root element (not a VTK XML file)");
   const std::string_view type = root.attribute("type").value();
-  const KindNames* kind = kindOfParallelType(type);
-  if (!kind)
+  ParallelHeader header;
+  header.kind = kindOfParallelType(type);
+  if (!header.kind)
     throwInputError(source, "VTKFile (" + lineAt(root.offset_debug()) + ")",
                     "type '" + std::string(type) + "' is not PStructuredGrid, PRectilinearGrid or PImageData");
-  const pugi::xml_node grid = root.child(kind->parallelType);
-  const std::string gridPlace = std::string(kind->parallelType) + " (" + lineAt(grid.offset_debug()) + ")";
-  if (!grid) throwInputError(source, "VTKFile", std::string("no <") + kind->parallelType + "> element");
+  const pugi::xml_node grid = root.child(header.kind->parallelType);
+  if (!grid) throwInputError(source, "VTKFile", std::string("no <") + header.kind->parallelType + "> element");
+  const std::string gridPlace = std::string(header.kind->parallelType) + " (" + lineAt(grid.offset_debug()) + ")";
   const pugi::xml_attribute wholeAttribute = grid.attribute("WholeExtent");
   if (!wholeAttribute) throwInputError(source, gridPlace, "missing WholeExtent");
-  const GridExtent whole = parseGridExtent(wholeAttribute.value(), source, gridPlace);
-  checkGridDimensions(whole.nodeDims(), source, gridPlace);
-  PiecePathList pieces(path, limits.allowOutsidePieces);
+  header.whole = parseGridExtent(wholeAttribute.value(), source, gridPlace);
+  checkGridDimensions(header.whole.nodeDims(), source, gridPlace);
+  PiecePathList pieces(path, allowOutsidePieces);
   for (pugi::xml_node piece : grid.children("Piece"))
     pieces.add(piece.attribute("Source").value(),
                "Piece " + std::to_string(pieces.paths().size()) + " (" + lineAt(piece.offset_debug()) + ")");
   if (pieces.paths().empty()) throwInputError(source, gridPlace, "no <Piece> element");
+  header.pieces = pieces.paths();
+  return header;
+}
 
+}  // namespace
+
+std::vector<std::filesystem::path> parseParallelStructuredPieceList(std::string_view bytes,
+                                                                    const std::filesystem::path& path,
+                                                                    bool allowOutsidePieces) {
+  return parseParallelHeader(bytes, path, allowOutsidePieces).pieces;
+}
+
+mesh::HexMesh readParallelVtkXmlStructured(const std::filesystem::path& path, const ReadLimits& limits) {
+  const std::string source = path.string();
+  const std::string text = readInputFile(path);
+  MemoryEstimate memory(limits.memoryBudgetBytes, source);
+  memory.add(saturatingProduct(text.size(), 2), "", "the file");
+  const ParallelHeader header = parseParallelHeader(text, path, limits.allowOutsidePieces);
+  const KindNames* kind = header.kind;
+  const GridExtent& whole = header.whole;
+  const std::vector<std::filesystem::path>& pieces = header.pieces;
   StructuredAssembly assembly(whole, source, memory);
-  for (std::size_t i = 0; i < pieces.paths().size(); ++i) {
-    const std::filesystem::path& piecePath = pieces.paths()[i];
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const std::filesystem::path& piecePath = pieces[i];
     const std::string place = "piece " + std::to_string(i) + " \"" + piecePath.filename().string() + "\"";
     std::string bytes;
     try {

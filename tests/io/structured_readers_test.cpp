@@ -19,6 +19,7 @@
 #include "support/temp_directory.h"
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
+#include "vrf/io/mesh_files.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/vtk_legacy_reader.h"
 #include "vrf/io/vtk_xml_structured_reader.h"
@@ -284,6 +285,14 @@ TEST(StructuredReaders, ParallelPiecesAreConfinedAndChecked) {
   const mesh::HexMesh mesh = readMeshUnvalidated(half);
   EXPECT_EQ(mesh.cellCount(), 2u * 3u * 2u);
   EXPECT_EQ(mesh.nodeCount(), 3u * 4u * 3u);
+}
+
+TEST(StructuredReaders, ParallelPiecesAreInputsOfTheRun) {
+  // meshFiles registers them, so that no output of a run can overwrite a piece (output_plan.h).
+  const std::vector<std::filesystem::path> files = meshFiles(kDir / "rect_pieces.pvtr");
+  ASSERT_EQ(files.size(), 3u);
+  EXPECT_EQ(files[1], (kDir / "rect_pieces_0.vtr").lexically_normal());
+  EXPECT_EQ(files[2], (kDir / "rect_pieces_1.vtr").lexically_normal());
 }
 
 TEST(StructuredReaders, SerialReaderRefusesParallelFile) {

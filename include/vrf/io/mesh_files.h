@@ -1,5 +1,6 @@
 #pragma once
-/// \file The files a mesh path stands for: itself, and for a ".pvtu" the pieces it lists. A run
+/// \file The files a mesh path stands for: itself, and for a ".pvtu" (".pvts", ".pvtr", ".pvti")
+/// the pieces it lists. A run
 /// registers them all as inputs so that no output of the run can overwrite one (output_plan.h).
 
 #include <filesystem>

@@ -1,5 +1,6 @@
 #pragma once
-/// \file Reads any supported mesh file (.vtk, .vtu, .pvtu) by its extension, then validates it.
+/// \file Reads any supported mesh file (.vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti)
+/// by its extension, then validates it.
 
 #include <filesystem>
 #include <string>
@@ -22,7 +23,7 @@ struct LoadedMesh {
   mesh::HexMesh mesh;
   mesh::ValidationReport validation;
   std::vector<std::string> warnings;  ///< Under ValidationPolicy::Warn: one line per problem kind.
-  std::string format;                 ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu".
+  std::string format;  ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu", "vts", ..., "pvti".
 };
 
 /// True for a ".pvtu" path (any case): a partitioned file whose pieces can be read separately.

@@ -1,5 +1,7 @@
 #pragma once
-/// \file VTK legacy ".vtk" UNSTRUCTURED_GRID reader: ASCII and BINARY (big-endian), the classic
+/// \file VTK legacy ".vtk" reader: UNSTRUCTURED_GRID, and the structured STRUCTURED_GRID,
+/// RECTILINEAR_GRID and STRUCTURED_POINTS as hexahedra (legacy_structured.h, structured_grid.h:
+/// vtkGhostType blanking, 2-D grids refused). ASCII and BINARY (big-endian), the classic
 /// CELLS layout and the 5.1 OFFSETS/CONNECTIVITY layout, POINT_DATA and CELL_DATA with SCALARS
 /// (+ LOOKUP_TABLE), VECTORS, NORMALS, TENSORS, TENSORS6 and FIELD arrays, float or double or
 /// integer element types.

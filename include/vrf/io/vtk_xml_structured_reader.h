@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "vrf/io/read_limits.h"
 #include "vrf/mesh/hex_mesh.h"
@@ -28,6 +29,12 @@ mesh::HexMesh parseVtkXmlStructured(std::string_view bytes, const std::string& s
 bool isXmlStructuredPath(const std::filesystem::path& path);
 /// True for ".pvts", ".pvtr", ".pvti" (any case).
 bool isParallelXmlStructuredPath(const std::filesystem::path& path);
+
+/// The piece files a .pvts, .pvtr or .pvti names, resolved and checked as readParallelVtkXmlStructured
+/// does (its WholeExtent too); `bytes` is the file's text, `path` its location.
+std::vector<std::filesystem::path> parseParallelStructuredPieceList(
+    std::string_view bytes, const std::filesystem::path& path,
+    bool allowOutsidePieces = defaultReadLimits().allowOutsidePieces);
 
 /// Reads a .pvts, .pvtr or .pvti: its WholeExtent, then each piece (paths checked as for .pvtu:
 /// PiecePathList, `limits.allowOutsidePieces`), which must be of the matching serial type and lie
