@@ -22,7 +22,7 @@ foreach(source IN LISTS test_sources)
   if(source MATCHES "/tests/app/")
     add_dependencies(${test_name} vrf)  # CLI tests run the executable
   endif()
-  if(test_name STREQUAL "distributed_render_test")
+  if(test_name STREQUAL "distributed_render_test" OR test_name STREQUAL "cell_data_render_test")
     # Each case runs mpirun with up to 8 ranks oversubscribed on the machine's cores: alone, so
     # that a loaded runner cannot stretch it past its timeout.
     gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 120

@@ -95,7 +95,9 @@ def main(argv):
     reader.UpdatePipeline()
 
     # The scalar, as vrf's transfer_function.array / .component define it.
-    velocity = scene_get(scene, "input.velocity_array", "velocity")
+    # Without input.velocity_array, the array vrf's own rule picks (vrf info: velocity_array).
+    velocity = scene_get(scene, "input.velocity_array", "") or \
+        ((resolved_render(vrf, input_path, args.scene, PROG).get("velocity_array") or {}).get("name") or "velocity")
     array = scene_get(scene, "transfer_function.array", "") or velocity
     component = int(scene_get(scene, "transfer_function.component", -1))
     info = reader.PointData.GetArray(array)

@@ -177,7 +177,9 @@ def main(argv):
 
     if OpenDatabase(os.path.abspath(args.input)) != 1:  # noqa: F821 (VisIt CLI built-ins)
         fail("%s: VisIt cannot open this file" % args.input)
-    velocity = scene_get(scene, "input.velocity_array", "velocity")
+    # Without input.velocity_array, the array vrf's own rule picks (vrf info: velocity_array).
+    velocity = scene_get(scene, "input.velocity_array", "") or \
+        ((resolved.get("velocity_array") or {}).get("name") or "velocity")
     array = scene_get(scene, "transfer_function.array", "") or velocity
     component = int(scene_get(scene, "transfer_function.component", -1))
     expression = "magnitude(<%s>)" % array if component < 0 else "<%s>[%d]" % (array, component)

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,8 @@
 #include "read_limit_options.h"
 #include "vrf/core/error.h"
 #include "vrf/core/output_plan.h"
+#include "vrf/field/cell_to_point.h"
+#include "vrf/field/velocity_array.h"
 #include "vrf/io/mesh_files.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/vtu_writer.h"
@@ -110,9 +113,19 @@ void run(const DeriveCliOptions& o) {
   OutputPlan plan;
   for (const std::filesystem::path& file : io::meshFiles(o.input)) plan.addInput(file);
   const std::size_t output = plan.addOutput(o.output, "-o");
-  const io::LoadedMesh loaded =
+  io::LoadedMesh loaded =
       io::readMesh(o.input, {o.invalid == "warn" ? mesh::ValidationPolicy::Warn : mesh::ValidationPolicy::Error});
   for (const std::string& warning : loaded.warnings) std::fprintf(stderr, "vrf: %s\n", warning.c_str());
+  // A velocity held as cell data only is converted to point data (kept in the output too). When
+  // no velocity can be chosen, deriveMesh says so if it needs one (not with --gradient-array alone).
+  std::optional<field::VelocityArray> velocity;
+  try {
+    velocity = field::resolveVelocityArray(loaded.mesh, o.velocityArray, o.input);
+  } catch (const InputError&) {
+  }
+  if (velocity && velocity->association == field::Association::Cell)
+    if (const std::optional<std::string> note = field::addPointDataFromCells(loaded.mesh, velocity->name, o.input))
+      std::fprintf(stderr, "vrf: %s\n", note->c_str());
   const orientation::DeriveResult r = orientation::deriveMesh(loaded.mesh, options);
   io::writeVtu(r.mesh, plan.open(output));
   plan.commit();
@@ -142,7 +155,9 @@ void registerDeriveCommand(CLI::App& app) {
   cmd->add_option("--solver", o->solver, "Eigen solver")->check(CLI::IsMember({"closed-form", "gsl"}));
   cmd->add_option("--derived", o->derived, "Extra point arrays: strain, strain6, vorticity, q, speed (comma-separated)");
   cmd->add_option("--use-gradient-array", o->gradientArray, "Take J from this 9-component point array (row-major du_i/dx_j)");
-  cmd->add_option("--velocity", o->velocityArray, "Velocity point array (default: velocity, Velocity, U, u, ...)");
+  cmd->add_option("--velocity", o->velocityArray,
+                  "Velocity array, point or cell data (default: velocity, U, vel or V in any case, else the only "
+                  "3-component array)");
   cmd->add_option("--s0", o->s0, "Tensor method alignment shear rate (default 1e-3 max|n|)");
   cmd->add_option("--eps-j", o->epsJ, "Eigen method: ISO where |J_dev| < eps_J max|J_dev| (default 1e-6)");
   cmd->add_option("--tau", o->tau, "Eigen method: blend width of smoothstep(-tau, tau, lambda_r/nu) (default 0.05)");

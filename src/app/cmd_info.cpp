@@ -18,6 +18,7 @@
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
 #include "vrf/core/atomic_file.h"
+#include "vrf/field/velocity_array.h"
 #include "vrf/interchange/camera_exchange.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/mesh/cell_statistics.h"
@@ -134,7 +135,7 @@ nlohmann::json describe(const io::LoadedMesh& loaded, const std::string& file) {
 
 /// The camera and step a render of `mesh` would use: resolveCamera and the default step, the same
 /// code the renderer runs (render_job.cpp, mesh/cell_statistics.h).
-nlohmann::json describeRender(const mesh::HexMesh& mesh, const std::string& sceneFile) {
+nlohmann::json describeRender(const mesh::HexMesh& mesh, const std::string& file, const std::string& sceneFile) {
   const render::SceneDesc scene =
       sceneFile.empty() ? render::SceneDesc{} : render::parseScene(readWholeFile(sceneFile), sceneFile);
   const double step = mesh::measureCells(mesh).defaultStep();
@@ -143,7 +144,18 @@ nlohmann::json describeRender(const mesh::HexMesh& mesh, const std::string& scen
   const nlohmann::json camera =
       framed ? nlohmann::json::parse(interchange::vrfCameraJson(render::resolveCamera(scene, mesh.bounds())))
              : nlohmann::json(nullptr);
-  return {{"camera", camera},
+  // The velocity a render would read, by the renderer's own rule (field/velocity_array.h); when
+  // there is none, or two candidates, the render's message instead.
+  nlohmann::json velocity = nullptr, velocityProblem = nullptr;
+  try {
+    const field::VelocityArray chosen = field::resolveVelocityArray(mesh, scene.input.velocityArray, file);
+    velocity = {{"name", chosen.name}, {"association", std::string(field::associationName(chosen.association))}};
+  } catch (const InputError& e) {
+    velocityProblem = e.what();
+  }
+  return {{"velocity_array", velocity},
+          {"velocity_array_problem", velocityProblem},
+          {"camera", camera},
           {"camera_automatic", scene.camera.automatic},
           {"image", {scene.image.width, scene.image.height}},
           {"default_step", step},
@@ -181,6 +193,11 @@ void printText(const nlohmann::json& info) {
       std::cout << "\n";
     }
   }
+  if (const auto& v = info["velocity_array"]; !v.is_null())
+    std::cout << "  velocity: " << v["association"].get<std::string>() << " array '" << v["name"].get<std::string>()
+              << "'" << (v["association"] == "cell" ? " (a render converts it to point data)" : "") << "\n";
+  else
+    std::cout << "  velocity: none (" << info["velocity_array_problem"].get<std::string>() << ")\n";
   if (const auto& c = info["camera"]; !c.is_null())
     std::printf("  camera (%s): position [%.9g, %.9g, %.9g] focal point [%.9g, %.9g, %.9g]\n",
                 info["camera_automatic"].get<bool>() ? "automatic" : "scene", c["position"][0].get<double>(),
@@ -213,7 +230,7 @@ void registerInfoCommand(CLI::App& app) {
   cmd->callback([options] {
     io::LoadedMesh loaded = io::readMesh(options->file, {mesh::ValidationPolicy::Warn});
     nlohmann::json info = describe(loaded, options->file);
-    info.update(describeRender(loaded.mesh, options->scene));
+    info.update(describeRender(loaded.mesh, options->file, options->scene));
     const std::uint64_t budget = io::defaultReadLimits().memoryBudgetBytes;
     info["memory_budget_bytes"] = budget;
     if (options->json) {

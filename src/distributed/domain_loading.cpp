@@ -36,10 +36,22 @@ struct ArrayLayout {
   ScalarType sourceType = ScalarType::Float32;
 };
 
-std::vector<ArrayLayout> layoutOf(const mesh::HexMesh& m) {
+std::vector<ArrayLayout> layoutOf(const mesh::FieldSet& set) {
   std::vector<ArrayLayout> layout;
-  for (const mesh::DataArray& a : m.pointData.arrays()) layout.push_back({a.name, a.components, a.sourceType});
+  for (const mesh::DataArray& a : set.arrays()) layout.push_back({a.name, a.components, a.sourceType});
   return layout;
+}
+
+/// The point arrays and the cell arrays of a share.
+struct MeshLayout {
+  std::vector<ArrayLayout> point, cell;
+};
+
+/// A FieldSet of empty arrays: the layout as the margin rule sees it.
+mesh::FieldSet withoutValues(const std::vector<ArrayLayout>& layout) {
+  mesh::FieldSet set;
+  for (const ArrayLayout& a : layout) set.add(mesh::DataArray{a.name, a.components, {}, a.sourceType});
+  return set;
 }
 
 std::string describe(const std::vector<ArrayLayout>& layout) {
@@ -48,43 +60,74 @@ std::string describe(const std::vector<ArrayLayout>& layout) {
   return s.empty() ? "none" : s;
 }
 
-/// The point arrays of the first rank that has cells; InputError when another rank's differ.
-std::vector<ArrayLayout> agreeOnLayout(const Share& share, Communicator& comm) {
+void putLayout(BinaryWriter& w, const std::vector<ArrayLayout>& layout) {
+  w.put<std::uint64_t>(layout.size());
+  for (const ArrayLayout& a : layout) {
+    w.putString(a.name);
+    w.put<std::int32_t>(a.components);
+    w.put<std::int32_t>(static_cast<std::int32_t>(a.sourceType));
+  }
+}
+
+std::vector<ArrayLayout> getLayout(BinaryReader& reader) {
+  // Each array takes at least its name's length and two int32.
+  std::vector<ArrayLayout> layout(reader.getCount(sizeof(std::uint64_t) + 2 * sizeof(std::int32_t)));
+  for (ArrayLayout& a : layout) {
+    a.name = reader.getString();
+    a.components = reader.get<std::int32_t>();
+    a.sourceType = static_cast<ScalarType>(reader.get<std::int32_t>());
+  }
+  return layout;
+}
+
+bool sameLayout(const std::vector<ArrayLayout>& a, const std::vector<ArrayLayout>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const ArrayLayout& x, const ArrayLayout& y) {
+           return x.name == y.name && x.components == y.components;
+         });
+}
+
+/// The point and cell arrays of the first rank that has cells; InputError when another rank's differ.
+MeshLayout agreeOnLayout(const Share& share, Communicator& comm) {
   BinaryWriter w;
   const bool has = !share.mesh.cells.empty();
   w.put<std::uint8_t>(has ? 1 : 0);
   if (has) {
-    const std::vector<ArrayLayout> layout = layoutOf(share.mesh);
-    w.put<std::uint64_t>(layout.size());
-    for (const ArrayLayout& a : layout) {
-      w.putString(a.name);
-      w.put<std::int32_t>(a.components);
-      w.put<std::int32_t>(static_cast<std::int32_t>(a.sourceType));
-    }
+    putLayout(w, layoutOf(share.mesh.pointData));
+    putLayout(w, layoutOf(share.mesh.cellData));
   }
   const std::vector<std::vector<std::byte>> all = comm.allgather(w.take(), kTagLayout);
-  std::optional<std::vector<ArrayLayout>> agreed;
+  std::optional<MeshLayout> agreed;
   for (std::size_t r = 0; r < all.size(); ++r) {
     BinaryReader reader(all[r], "domain loading: layout message of rank " + std::to_string(r));
     if (reader.get<std::uint8_t>() == 0) continue;
-    // Each array takes at least its name's length and two int32.
-    std::vector<ArrayLayout> layout(reader.getCount(sizeof(std::uint64_t) + 2 * sizeof(std::int32_t)));
-    for (ArrayLayout& a : layout) {
-      a.name = reader.getString();
-      a.components = reader.get<std::int32_t>();
-      a.sourceType = static_cast<ScalarType>(reader.get<std::int32_t>());
-    }
+    MeshLayout layout;
+    layout.point = getLayout(reader);
+    layout.cell = getLayout(reader);
     reader.expectEnd();
     if (!agreed) {
       agreed = std::move(layout);
-    } else if (layout.size() != agreed->size() ||
-               !std::equal(layout.begin(), layout.end(), agreed->begin(),
-                           [](const ArrayLayout& a, const ArrayLayout& b) { return a.name == b.name && a.components == b.components; })) {
-      throwInputError(share.source, "point data",
-                      "pieces disagree on the point arrays: " + describe(*agreed) + " vs " + describe(layout));
+      continue;
     }
+    if (!sameLayout(layout.point, agreed->point))
+      throwInputError(share.source, "point data",
+                      "pieces disagree on the point arrays: " + describe(agreed->point) + " vs " + describe(layout.point));
+    if (!sameLayout(layout.cell, agreed->cell))
+      throwInputError(share.source, "cell data",
+                      "pieces disagree on the cell arrays: " + describe(agreed->cell) + " vs " + describe(layout.cell));
   }
-  return agreed.value_or(std::vector<ArrayLayout>{});
+  return agreed.value_or(MeshLayout{});
+}
+
+/// The cell arrays of `layout` that `names` asks for (InternalError for a name it lacks).
+std::vector<ArrayLayout> selectCellArrays(const std::vector<ArrayLayout>& layout, const std::vector<std::string>& names) {
+  std::vector<ArrayLayout> selected;
+  for (const std::string& name : names) {
+    const auto it = std::find_if(layout.begin(), layout.end(), [&](const ArrayLayout& a) { return a.name == name; });
+    if (it == layout.end()) throw InternalError("domain loading: the margin rule asks for a cell array '" + name + "' the mesh lacks");
+    if (std::none_of(selected.begin(), selected.end(), [&](const ArrayLayout& a) { return a.name == name; }))
+      selected.push_back(*it);
+  }
+  return selected;
 }
 
 // ---- decomposition ------------------------------------------------------------------------
@@ -112,7 +155,7 @@ std::vector<Vec3f> gatherCentroids(const mesh::HexMesh& share, std::uint64_t glo
 /// Serializes `cells` of `share` with their nodes (ids, coordinates, point values, in that order).
 /// `stamp`/`slot` are per-node scratch: stamp[n] == mark when node n is already in this message.
 std::vector<std::byte> packCells(const Share& share, const std::vector<ArrayLayout>& layout,
-                                 std::span<const std::uint32_t> cells, std::vector<std::uint32_t>& stamp,
+                                 const std::vector<ArrayLayout>& cellLayout, std::span<const std::uint32_t> cells, std::vector<std::uint32_t>& stamp,
                                  std::vector<std::uint32_t>& slot, std::uint32_t mark) {
   const mesh::HexMesh& m = share.mesh;
   std::vector<std::uint32_t> nodes;
@@ -128,6 +171,7 @@ std::vector<std::byte> packCells(const Share& share, const std::vector<ArrayLayo
   std::size_t bytes = 2 * sizeof(std::uint64_t) + nodes.size() * (sizeof(std::int64_t) + 3 * sizeof(float)) +
                       cells.size() * sizeof(mesh::Hex);
   for (const ArrayLayout& a : layout) bytes += nodes.size() * static_cast<std::size_t>(a.components) * sizeof(float);
+  for (const ArrayLayout& a : cellLayout) bytes += cells.size() * static_cast<std::size_t>(a.components) * sizeof(float);
   BinaryWriter w;
   w.reserve(bytes);
   w.put<std::uint64_t>(cells.size());
@@ -153,6 +197,16 @@ std::vector<std::byte> packCells(const Share& share, const std::vector<ArrayLayo
       std::copy_n(array->values.data() + nodes[i] * comps, comps, values.data() + comps * i);
     w.putSpan(std::span<const float>(values));
   }
+  for (const ArrayLayout& a : cellLayout) {
+    const mesh::DataArray* array = m.cellData.find(a.name);
+    if (array == nullptr || array->components != a.components)
+      throw InternalError("domain loading: cell array '" + a.name + "' missing on a rank with cells");
+    const auto comps = static_cast<std::size_t>(a.components);
+    std::vector<float> values(comps * cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      std::copy_n(array->values.data() + cells[i] * comps, comps, values.data() + comps * i);
+    w.putSpan(std::span<const float>(values));
+  }
   std::vector<std::uint32_t> corners(8 * cells.size());
   for (std::size_t i = 0; i < cells.size(); ++i)
     for (std::size_t k = 0; k < 8; ++k) corners[8 * i + k] = slot[m.cells[cells[i]][k]];
@@ -161,8 +215,8 @@ std::vector<std::byte> packCells(const Share& share, const std::vector<ArrayLayo
 }
 
 /// The mesh piece one message carries; global ids kept when `byId`.
-mesh::HexMesh unpackCells(std::span<const std::byte> message, const std::vector<ArrayLayout>& layout, bool byId,
-                          int from) {
+mesh::HexMesh unpackCells(std::span<const std::byte> message, const std::vector<ArrayLayout>& layout,
+                          const std::vector<ArrayLayout>& cellLayout, bool byId, int from) {
   BinaryReader r(message, "domain loading: cell message from rank " + std::to_string(from));
   mesh::HexMesh piece;
   const std::size_t cells = r.getCount(8 * sizeof(std::uint32_t));
@@ -181,6 +235,12 @@ mesh::HexMesh unpackCells(std::span<const std::byte> message, const std::vector<
     array.values.resize(nodes * static_cast<std::size_t>(a.components));
     r.getSpan(std::span<float>(array.values));
     piece.pointData.add(std::move(array));
+  }
+  for (const ArrayLayout& a : cellLayout) {
+    mesh::DataArray array{a.name, a.components, {}, a.sourceType};
+    array.values.resize(cells * static_cast<std::size_t>(a.components));
+    r.getSpan(std::span<float>(array.values));
+    piece.cellData.add(std::move(array));
   }
   piece.cells.resize(cells);
   std::vector<std::uint32_t> corners(8 * cells);
@@ -215,7 +275,8 @@ LocalDomain loadDomain(const ShareSource& input, const MarginRule& marginRule, C
   domain.warnings = std::move(share.warnings);
 
   // 2. Whole-mesh facts as reductions of the shares' statistics.
-  const std::vector<ArrayLayout> layout = agreeOnLayout(share, comm);
+  const MeshLayout agreed = agreeOnLayout(share, comm);
+  const std::vector<ArrayLayout>& layout = agreed.point;
   const mesh::CellStatistics stats = mesh::measureCells(share.mesh);
   std::array<double, 8> maxima{stats.maxDiagonal,
                                -static_cast<double>(stats.bounds.lower.x()), -static_cast<double>(stats.bounds.lower.y()),
@@ -236,7 +297,9 @@ LocalDomain loadDomain(const ShareSource& input, const MarginRule& marginRule, C
   whole.measuredCells = counts[0];
   domain.defaultStep = whole.defaultStep();
   const bool byId = maxima[7] == 0.0;  // every rank with cells has global ids
-  const DomainMargins margins = marginRule(WholeMeshFacts{domain.bounds, domain.defaultStep, maxima[0], domain.globalCells});
+  const DomainMargins margins = marginRule(WholeMeshFacts{domain.bounds, domain.defaultStep, maxima[0], domain.globalCells,
+                                                          withoutValues(agreed.point), withoutValues(agreed.cell)});
+  const std::vector<ArrayLayout> cellLayout = selectCellArrays(agreed.cell, margins.cellArrays);
   if (!(margins.core >= 0.0) || !(margins.ghost >= margins.core))
     throw InternalError("domain loading: margins must satisfy 0 <= core <= ghost");
 
@@ -252,13 +315,13 @@ LocalDomain loadDomain(const ShareSource& input, const MarginRule& marginRule, C
         comm, kd, share.mesh.cells.size(),
         [&](std::size_t c) { return mesh::cellBounds(share.mesh, share.mesh.cells[c]); }, margins.ghost,
         [&](int block, std::span<const std::uint32_t> cells) {
-          return packCells(share, layout, cells, stamp, slot, static_cast<std::uint32_t>(block));
+          return packCells(share, layout, cellLayout, cells, stamp, slot, static_cast<std::uint32_t>(block));
         },
         [&] { share = Share{}; },  // the share is in the messages now
         kTagCells);
     std::vector<mesh::HexMesh> pieces;
     for (std::size_t from = 0; from < incoming.size(); ++from)
-      if (!incoming[from].empty()) pieces.push_back(unpackCells(incoming[from], layout, byId, static_cast<int>(from)));
+      if (!incoming[from].empty()) pieces.push_back(unpackCells(incoming[from], layout, cellLayout, byId, static_cast<int>(from)));
     domain.mesh = mesh::mergeSharedNodes(std::move(pieces), domain.source);
   }
 

@@ -5,6 +5,7 @@
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
 #include "vrf/field/hex_shape.h"
+#include "vrf/field/velocity_array.h"
 
 namespace vrf::field {
 namespace {
@@ -59,21 +60,11 @@ Mat3d cornerGradient(const std::array<Vec3d, 8>& x, const std::array<Vec3d, 8>& 
 }
 
 const mesh::DataArray& findVelocity(const mesh::HexMesh& mesh, const GradientOptions& options) {
-  const mesh::DataArray* velocity = nullptr;
-  if (!options.velocityArray.empty()) {
-    velocity = mesh.pointData.find(options.velocityArray);
-    if (!velocity) throwInputError(options.source, "point data", "no array named '" + options.velocityArray + "'");
-  } else {
-    for (std::string_view name : kVelocityNames) {
-      const mesh::DataArray* candidate = mesh.pointData.find(name);
-      if (candidate && candidate->components == 3) {
-        velocity = candidate;
-        break;
-      }
-    }
-    if (!velocity) velocity = mesh.pointData.findVector({}, 3);
-    if (!velocity) throwInputError(options.source, "point data", "no 3-component velocity array");
-  }
+  const VelocityArray chosen = resolveVelocityArray(mesh, options.velocityArray, options.source);
+  const mesh::DataArray* velocity = mesh.pointData.find(chosen.name);
+  if (chosen.association != Association::Point || velocity == nullptr)
+    throwInputError(options.source, "velocity array",
+                    "'" + chosen.name + "' is cell data; it must be converted to point data first");
   checkNodalArray(mesh, *velocity, 3, options.source);
   return *velocity;
 }

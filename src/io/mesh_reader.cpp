@@ -71,6 +71,9 @@ LoadedMesh readMesh(const std::filesystem::path& path, const ReadOptions& option
   loaded.mesh = readMeshUnvalidated(path, &loaded.format, options.limits);
   loaded.validation = mesh::validateMesh(loaded.mesh);
   loaded.warnings = mesh::enforceValidation(loaded.validation, options.validation, path.string());
+  for (const mesh::SkippedArray& skipped : loaded.mesh.skippedArrays)
+    loaded.warnings.push_back(path.string() + ": note: skipped " + skipped.describe() +
+                              " (vrf reads numeric arrays only)");
   return loaded;
 }
 

@@ -289,6 +289,7 @@ class LegacyParser {
     if (isStringType(typeName)) {  // PEDIGREE_IDS may be strings: nothing vrf can render
       cursor_.skipStrings(sectionTuples_, keyword);
       skipMetadata(1);
+      noteSkipped(name, section_, typeName);
       return;
     }
     readArrayData(name, components, typeFromName(typeName, keyword), symmetricTensor, section_, sectionTuples_);
@@ -342,12 +343,30 @@ class LegacyParser {
       if (isStringType(typeName)) {
         cursor_.skipStrings(checkedProduct(arrayTuples, static_cast<std::uint64_t>(components)), name);
         skipMetadata(components);
+        noteSkipped(name, section, typeName);
+        continue;
+      }
+      // A type vrf does not know can be stepped over in ASCII, one token per value; in BINARY
+      // its width is unknown, so the rest of the file cannot be found (an error, as before).
+      if (!legacy::parseLegacyType(typeName) && !cursor_.binary()) {
+        const std::uint64_t values = checkedProduct(arrayTuples, static_cast<std::uint64_t>(components));
+        for (std::uint64_t v = 0; v < values; ++v)
+          if (!cursor_.nextToken())
+            cursor_.fail("unexpected end of file in the values of FIELD array '" + name + "' (" +
+                         std::to_string(v) + " of " + std::to_string(values) + ")");
+        skipMetadata(components);
+        noteSkipped(name, section, typeName);
         continue;
       }
       declaredAt_ = cursor_.lastTokenStart();  // the array's own line
       readArrayData(name, components, typeFromName(typeName, "FIELD array '" + name + "'"), false, section,
                     arrayTuples);
     }
+  }
+
+  /// Remembers an array of a type vrf does not read (mesh/skipped_array.h).
+  void noteSkipped(const std::string& name, Section section, std::string_view typeName) {
+    if (section != Section::None) skipped_.push_back({name, section == Section::Point, std::string(typeName)});
   }
 
   void skipColorScalars() {
@@ -434,7 +453,9 @@ class LegacyParser {
     builder.pointData() = std::move(pointData_);
     builder.cellData() = std::move(cellData_);
     builder.globalNodeIds() = std::move(globalNodeIds_);
-    return builder.finish();
+    mesh::HexMesh mesh = builder.finish();
+    mesh.skippedArrays = std::move(skipped_);
+    return mesh;
   }
 
   Cursor cursor_;
@@ -452,6 +473,7 @@ class LegacyParser {
   mesh::FieldSet pointData_;
   mesh::FieldSet cellData_;
   std::vector<std::int64_t> globalNodeIds_;
+  std::vector<mesh::SkippedArray> skipped_;
   /// Where each array of a section was declared: a second array of one name is refused.
   std::map<std::string, std::size_t> pointArrayPlaces_;
   std::map<std::string, std::size_t> cellArrayPlaces_;

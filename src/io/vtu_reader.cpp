@@ -564,7 +564,10 @@ class VtuParser {
     readCells(piece, pointCount, cellCount, builder);
     readFields(piece.child("PointData"), {pointCount, "NumberOfPoints"}, true, builder);
     readFields(piece.child("CellData"), {cellCount, "NumberOfCells"}, false, builder);
-    return builder.finish();
+    mesh::HexMesh mesh = builder.finish();
+    mesh.skippedArrays = std::move(skipped_);
+    skipped_.clear();
+    return mesh;
   }
 
   std::vector<Vec3f> readPoints(pugi::xml_node piece, std::uint64_t pointCount) const {
@@ -637,6 +640,12 @@ class VtuParser {
     }
     for (pugi::xml_node node : data.children("DataArray")) {
       const std::string name = node.attribute("Name").value();
+      // An array of a type vrf does not read (VTK's Bit and String arrays, ...) is passed over:
+      // it must not stop a load for an array nobody asked for (mesh/skipped_array.h).
+      if (const pugi::xml_attribute type = node.attribute("type"); type && !parseXmlScalarType(type.value())) {
+        skipped_.push_back({name, pointData, type.value()});
+        continue;
+      }
       RawArray array = readArray(node, expected);
       if (pointData && name == "GlobalNodeIds" && !isFloating(array.type)) {
         if (array.components != 1) fail(node, "NumberOfComponents must be 1, not " + std::to_string(array.components));
@@ -665,6 +674,7 @@ class VtuParser {
   bool multiPiece_ = false;
   std::size_t pieceIndex_ = 0;
   mutable MemoryEstimate memory_;  ///< Charged by the const decoding helpers.
+  mutable std::vector<mesh::SkippedArray> skipped_;  ///< Of the piece being read.
 };
 
 }  // namespace

@@ -72,6 +72,7 @@ HexMesh mergeBy(std::vector<HexMesh>& pieces, const std::string& source, bool ke
     merged.pointData.add({array.name, array.components, {}, array.sourceType});
   for (const DataArray& array : first.cellData.arrays())
     merged.cellData.add({array.name, array.components, {}, array.sourceType});
+  merged.skippedArrays = first.skippedArrays;  // the pieces of one file skip the same arrays
   merged.cells.reserve(totalCells);
 
   std::unordered_map<Key, NodeId, Hash> known;

@@ -51,6 +51,7 @@ HexMesh extractCells(const HexMesh& whole, std::size_t begin, std::size_t end) {
                    array.sourceType};
     part.cellData.add(std::move(copy));
   }
+  part.skippedArrays = whole.skippedArrays;
   return part;
 }
 

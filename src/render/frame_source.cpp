@@ -15,6 +15,7 @@
 #include "vrf/parallel/collective_failure.h"
 #include "vrf/parallel/compositing.h"
 #include "vrf/render/render_margins.h"
+#include "vrf/render/scene_arrays.h"
 #include "vrf/render/scene_input.h"
 
 namespace vrf::render {
@@ -59,12 +60,14 @@ class SerialFrameSource final : public FrameSource {
     if (timestep < 0) {
       mesh_ = loadInput(scene_, options_, source_);
       if (mesh_.cells.empty()) throwInputError(source_, "cells", "the mesh has no cells to render");
+      printWarnings(convertSceneCellData(mesh_, scene_, source_), options_);
       return true;
     }
     const fs::path path =
         resolveInputPath(options_.sceneDirectory, scene_.input.timesteps[static_cast<std::size_t>(timestep)]);
     loadTimestep(mesh_, path, options_);
     source_ = path.string();
+    printWarnings(convertSceneCellData(mesh_, scene_, source_), options_);
     return false;
   }
   std::size_t globalCells() const override { return mesh_.cellCount(); }
@@ -112,8 +115,16 @@ class DistributedFrameSource final : public FrameSource {
     }
     input.validation = options_.validation;
     distributed::LocalDomain domain =
-        distributed::loadDomain(input, renderMarginRule(scene_.sampling.step), comm_);
+        distributed::loadDomain(input, renderMarginRule(scene_), comm_);
     printWarnings(domain.warnings, options_);
+    // Cell data the scene samples came with the cells; every node of a core cell has all its
+    // cells here, so its converted value is the one-process value (render/render_margins.h).
+    try {
+      const std::vector<std::string> notes = convertSceneCellData(domain.mesh, scene_, domain.source);
+      if (comm_.rank() == 0) printWarnings(notes, options_);
+    } catch (const InputError&) {
+      // No usable array: prepareField reports it, agreed on by all ranks.
+    }
     // A timestep keeps the traversal: only the point data changes. Its mesh must be the first
     // one (as in one process); the same mesh gives every rank the same block and cells again, so
     // a rank whose cells differ sees a different mesh, and the first such rank reports it.
@@ -131,6 +142,7 @@ class DistributedFrameSource final : public FrameSource {
       mesh_ = std::move(domain.mesh);
     } else {
       mesh_.pointData = std::move(domain.mesh.pointData);
+      mesh_.cellData = std::move(domain.mesh.cellData);
     }
     domain.mesh = mesh::HexMesh{};
     source_ = domain.source;

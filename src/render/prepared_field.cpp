@@ -27,7 +27,10 @@ void extractScalar(const mesh::HexMesh& mesh, const SceneDesc& scene, const std:
     out.scalarName = "speed";
   } else {
     array = mesh.pointData.find(tf.array);
-    if (array == nullptr) throwInputError(source, "transfer_function.array", "no point array named '" + tf.array + "'");
+    if (array == nullptr)
+      throwInputError(source, "transfer_function.array",
+                      mesh.cellData.find(tf.array) ? "'" + tf.array + "' is cell data; it must be converted to point data first"
+                                                   : "no point or cell array named '" + tf.array + "'");
     out.scalarName = tf.array;
   }
   if (tf.component >= array->components)

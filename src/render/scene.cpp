@@ -203,7 +203,12 @@ std::vector<SceneKey> makeSceneKeys() {
       {"input.jitter", numberText(d.input.jitter), "random node jitter, fraction of the local cell size, [0, 0.45]"},
       {"input.seed", std::to_string(d.input.seed), "jitter seed"},
       {"input.parameters", "`{}`", "flow parameters (numbers or strings), as for `vrf generate --param`"},
-      {"input.velocity_array", quoted(d.input.velocityArray), "point array holding the velocity"},
+      {"input.velocity_array", "automatic",
+       "point (or cell) array holding the velocity; without it, the first 3-component array named `velocity`, "
+       "`U`, `vel` or `V` in any case (`Velocity`, OpenFOAM's `U`, `u`, ...), point data before cell data, else "
+       "the only 3-component point (else cell) array; two candidates are an error that lists them. Cell data is "
+       "converted to point data like ParaView's Cell Data to Point Data: each node gets the plain (unweighted) "
+       "average of the cells that use it (a note on stderr says so)"},
       {"input.gradient_array", quoted(d.input.gradientArray),
        "9-component point array to use as the velocity gradient instead of computing it"},
       {"input.timesteps", "`[]`", "further files with the same mesh: one frame each, the BVH is built once"},
@@ -255,7 +260,9 @@ std::vector<SceneKey> makeSceneKeys() {
       {"optics.epsilon_u", numberText(o.epsilonU), "degeneracy control (docs/model.md §1.2, §2.6)"},
       {"optics.epsilon_j", numberText(o.epsilonJ), "degeneracy control (docs/model.md §1.2, §2.6)"},
       {"optics.tau", numberText(o.tau), "degeneracy control (docs/model.md §1.2, §2.6)"},
-      {"transfer_function.array", "speed", "scalar mode: point array (default: velocity magnitude)"},
+      {"transfer_function.array", "speed",
+       "scalar mode: point array, or cell array converted to point data as for the velocity (default: velocity "
+       "magnitude)"},
       {"transfer_function.component", std::to_string(d.transferFunction.component),
        "component of a multi-component array; -1 = magnitude"},
       {"transfer_function.colors", "grey ramp over the range",

@@ -200,7 +200,9 @@ TEST(Gradient, RejectsMissingOrMalformedArrays) {
     computeVelocityGradient(m, options);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "flow.vtu: point data: no 3-component velocity array");
+    EXPECT_STREQ(e.what(),
+                 "flow.vtu: velocity array: no 3-component point or cell array to use as the velocity; the mesh has "
+                 "no point or cell arrays");
   }
   m.pointData.add({"grad", 3, std::vector<float>(24, 0.0f), ScalarType::Float32});
   options.gradientArray = "grad";

@@ -143,7 +143,9 @@ TEST(DerivePipeline, GivenGradientArrayNeedsNoVelocityForEigen) {
     deriveMesh(input, options);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "in.vtu: point data: no 3-component velocity array");
+    EXPECT_STREQ(e.what(),
+                 "in.vtu: velocity array: no 3-component point or cell array to use as the velocity; the mesh has "
+                 "point 'grad' (9 components)");
   }
 }
 

@@ -31,19 +31,24 @@ struct WholeMeshFacts {
   double defaultStep = 1.0;      ///< mesh::CellStatistics::defaultStep() of the whole mesh.
   double maxCellDiagonal = 0.0;  ///< The largest cell diagonal.
   std::uint64_t cells = 0;
+  /// The point and cell arrays every share holds: names, components and source types only (no
+  /// values), so that the rule can decide which cell arrays a rank needs.
+  mesh::FieldSet pointArrays, cellArrays;
 };
 
 /// How far beyond its block a rank needs cells (the ghost margin is the larger).
 struct DomainMargins {
   double core = 0.0;   ///< Cells overlapping the block grown by this are core; their nodes trusted.
   double ghost = 0.0;  ///< Cells overlapping the block grown by this are sent to the rank.
+  /// Cell arrays that travel with the cells (point arrays always do); the others are dropped.
+  std::vector<std::string> cellArrays;
 };
 
 using MarginRule = std::function<DomainMargins(const WholeMeshFacts&)>;
 
 /// One rank's share of the mesh.
 struct LocalDomain {
-  mesh::HexMesh mesh;                        ///< Core and ghost cells, nodes merged.
+  mesh::HexMesh mesh;                        ///< Core and ghost cells, nodes merged; the rule's cell arrays.
   std::vector<std::uint8_t> trustedNodes;    ///< 1 for nodes of core cells.
   std::vector<std::uint8_t> ownedCells;      ///< 1 for cells whose centroid the decomposition puts in B.
   std::unique_ptr<parallel::KdDecomposition> decomposition;  ///< The same on every rank; block = rank.

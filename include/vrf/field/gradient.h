@@ -33,13 +33,10 @@ namespace vrf::field {
 /// Name of the 9-component point array holding J (row-major).
 inline constexpr std::string_view kVelocityGradientName = "velocity_gradient";
 
-/// Point-array names tried, in order, when no velocity array is named.
-inline constexpr std::array<std::string_view, 6> kVelocityNames{"velocity", "Velocity", "U", "u", "vel", "V"};
-
 /// Inputs of the gradient computation.
 struct GradientOptions {
   std::string source = "mesh";       ///< Names the input in error messages (usually the file).
-  std::string velocityArray;         ///< Point array with u (3 components); empty = first of kVelocityNames, else any 3-component array.
+  std::string velocityArray;         ///< Array with u (3 components); empty = the rule of field/velocity_array.h.
   std::string gradientArray;         ///< If set: take J from this 9-component point array instead of computing it.
   std::size_t grain = 1u << 13;      ///< Nodes per parallel chunk.
 };
@@ -50,8 +47,10 @@ struct GradientResult {
   std::uint64_t nodesWithoutValidCorner = 0;  ///< Nodes in no valid cell corner (unused or only in inverted cells): J = 0.
 };
 
-/// The velocity point array the options select; throws InputError naming the source if there is
-/// none or it is not a 3-component array with one tuple per node.
+/// The velocity point array that field/velocity_array.h's rule selects with the options' name;
+/// throws InputError naming the source if there is none, it is ambiguous, it is not a
+/// 3-component array with one tuple per node, or it is cell data (convert it first:
+/// field/cell_to_point.h).
 const mesh::DataArray& findVelocity(const mesh::HexMesh& mesh, const GradientOptions& options);
 
 /// Computes (or, with options.gradientArray, takes from the mesh) the nodal velocity gradient.

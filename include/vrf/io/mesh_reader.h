@@ -21,7 +21,7 @@ struct ReadOptions {
 struct LoadedMesh {
   mesh::HexMesh mesh;
   mesh::ValidationReport validation;
-  std::vector<std::string> warnings;  ///< Under ValidationPolicy::Warn: one line per problem kind.
+  std::vector<std::string> warnings;  ///< Under ValidationPolicy::Warn: one line per problem kind; then a note per skipped array.
   std::string format;                 ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu".
 };
 

@@ -18,6 +18,7 @@
 
 #include "vrf/core/types.h"
 #include "vrf/mesh/data_array.h"
+#include "vrf/mesh/skipped_array.h"
 
 namespace vrf::mesh {
 
@@ -50,6 +51,8 @@ struct HexMesh {
   std::vector<std::int64_t> globalNodeIds;
   /// How many of the cells were VTK_VOXEL in the file (reordered to hexahedra on load).
   std::uint64_t voxelsConverted = 0;
+  /// Arrays of the file that were not read because vrf does not read their type.
+  std::vector<SkippedArray> skippedArrays;
 
   std::size_t nodeCount() const { return points.size(); }
   std::size_t cellCount() const { return cells.size(); }

@@ -30,7 +30,7 @@ struct InputDesc {
   double jitter = 0.0;
   std::uint64_t seed = 1;
   gen::FlowParameters parameters;
-  std::string velocityArray = "velocity";  ///< Point array holding the velocity.
+  std::string velocityArray;               ///< Array holding the velocity; empty = field/velocity_array.h's rule.
   std::string gradientArray;               ///< Use this 9-component point array as J instead of computing it.
   std::vector<std::string> timesteps;      ///< Further files with the same mesh (frame sequence).
 };
