@@ -4,6 +4,9 @@
 
 #include "vrf/render/render_margins.h"
 
+#include <string>
+#include <vector>
+
 namespace {
 
 using namespace vrf;
@@ -29,6 +32,33 @@ TEST(RenderMargins, TheRuleTakesTheSceneStepElseTheMeshDefault) {
   EXPECT_NEAR(render::renderMarginRule(0.0)(facts).core, 0.0202 + 1e-5, 1e-12);
   EXPECT_NEAR(render::renderMarginRule(0.5)(facts).core, 0.505 + 1e-5, 1e-12);
   EXPECT_NEAR(render::renderMarginRule(0.5)(facts).ghost, 0.505 + 1e-5 + 0.202, 1e-12);
+}
+
+// A velocity that exists as cell data only travels with the cells, and since its gradient reads
+// the converted values at the neighbouring nodes, the ghost margin holds a second ring of cells.
+TEST(RenderMargins, CellVelocityTravelsAndAddsASecondRingWhenDifferentiated) {
+  distributed::WholeMeshFacts facts;
+  facts.bounds = box(1.0f, 1.0f, 1.0f);
+  facts.defaultStep = 0.02;
+  facts.maxCellDiagonal = 0.2;
+  facts.cellArrays.add(mesh::DataArray{"U", 3, {}, ScalarType::Float32});
+  facts.pointArrays.add(mesh::DataArray{"p", 1, {}, ScalarType::Float32});
+  render::SceneDesc scene;
+  const distributed::DomainMargins tensor = render::renderMarginRule(scene)(facts);
+  EXPECT_NEAR(tensor.core, 0.0202 + 1e-5, 1e-12);
+  EXPECT_NEAR(tensor.ghost, 0.0202 + 1e-5 + 2 * 0.202, 1e-12);
+  EXPECT_EQ(tensor.cellArrays, std::vector<std::string>{"U"});
+
+  scene.model = render::VisualModel::Scalar;  // the speed: sampled, not differentiated
+  const distributed::DomainMargins scalar = render::renderMarginRule(scene)(facts);
+  EXPECT_NEAR(scalar.ghost, 0.0202 + 1e-5 + 0.202, 1e-12);
+  EXPECT_EQ(scalar.cellArrays, std::vector<std::string>{"U"});
+
+  scene.model = render::VisualModel::Tensor;
+  facts.pointArrays.add(mesh::DataArray{"U", 3, {}, ScalarType::Float32});  // point data wins: nothing to carry
+  const distributed::DomainMargins point = render::renderMarginRule(scene)(facts);
+  EXPECT_NEAR(point.ghost, 0.0202 + 1e-5 + 0.202, 1e-12);
+  EXPECT_TRUE(point.cellArrays.empty());
 }
 
 }  // namespace
