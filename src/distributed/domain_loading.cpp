@@ -81,9 +81,10 @@ std::vector<ArrayLayout> getLayout(BinaryReader& reader) {
 }
 
 bool sameLayout(const std::vector<ArrayLayout>& a, const std::vector<ArrayLayout>& b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const ArrayLayout& x, const ArrayLayout& y) {
-           return x.name == y.name && x.components == y.components;
-         });
+  const auto same = [](const ArrayLayout& x, const ArrayLayout& y) {
+    return x.name == y.name && x.components == y.components;
+  };
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), same);
 }
 
 /// The point and cell arrays of the first rank that has cells; InputError when another rank's differ.
@@ -110,7 +111,8 @@ MeshLayout agreeOnLayout(const Share& share, Communicator& comm) {
     }
     if (!sameLayout(layout.point, agreed->point))
       throwInputError(share.source, "point data",
-                      "pieces disagree on the point arrays: " + describe(agreed->point) + " vs " + describe(layout.point));
+                      "pieces disagree on the point arrays: " + describe(agreed->point) + " vs " +
+                          describe(layout.point));
     if (!sameLayout(layout.cell, agreed->cell))
       throwInputError(share.source, "cell data",
                       "pieces disagree on the cell arrays: " + describe(agreed->cell) + " vs " + describe(layout.cell));
@@ -119,11 +121,13 @@ MeshLayout agreeOnLayout(const Share& share, Communicator& comm) {
 }
 
 /// The cell arrays of `layout` that `names` asks for (InternalError for a name it lacks).
-std::vector<ArrayLayout> selectCellArrays(const std::vector<ArrayLayout>& layout, const std::vector<std::string>& names) {
+std::vector<ArrayLayout> selectCellArrays(const std::vector<ArrayLayout>& layout,
+                                          const std::vector<std::string>& names) {
   std::vector<ArrayLayout> selected;
   for (const std::string& name : names) {
     const auto it = std::find_if(layout.begin(), layout.end(), [&](const ArrayLayout& a) { return a.name == name; });
-    if (it == layout.end()) throw InternalError("domain loading: the margin rule asks for a cell array '" + name + "' the mesh lacks");
+    if (it == layout.end())
+      throw InternalError("domain loading: the margin rule asks for a cell array '" + name + "' the mesh lacks");
     if (std::none_of(selected.begin(), selected.end(), [&](const ArrayLayout& a) { return a.name == name; }))
       selected.push_back(*it);
   }
@@ -155,8 +159,9 @@ std::vector<Vec3f> gatherCentroids(const mesh::HexMesh& share, std::uint64_t glo
 /// Serializes `cells` of `share` with their nodes (ids, coordinates, point values, in that order).
 /// `stamp`/`slot` are per-node scratch: stamp[n] == mark when node n is already in this message.
 std::vector<std::byte> packCells(const Share& share, const std::vector<ArrayLayout>& layout,
-                                 const std::vector<ArrayLayout>& cellLayout, std::span<const std::uint32_t> cells, std::vector<std::uint32_t>& stamp,
-                                 std::vector<std::uint32_t>& slot, std::uint32_t mark) {
+                                 const std::vector<ArrayLayout>& cellLayout, std::span<const std::uint32_t> cells,
+                                 std::vector<std::uint32_t>& stamp, std::vector<std::uint32_t>& slot,
+                                 std::uint32_t mark) {
   const mesh::HexMesh& m = share.mesh;
   std::vector<std::uint32_t> nodes;
   for (const std::uint32_t c : cells)
