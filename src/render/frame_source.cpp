@@ -60,14 +60,14 @@ class SerialFrameSource final : public FrameSource {
     if (timestep < 0) {
       mesh_ = loadInput(scene_, options_, source_);
       if (mesh_.cells.empty()) throwInputError(source_, "cells", "the mesh has no cells to render");
-      printWarnings(convertSceneCellData(mesh_, scene_, source_), options_);
+      convertCellData();
       return true;
     }
     const fs::path path =
         resolveInputPath(options_.sceneDirectory, scene_.input.timesteps[static_cast<std::size_t>(timestep)]);
     loadTimestep(mesh_, path, options_);
     source_ = path.string();
-    printWarnings(convertSceneCellData(mesh_, scene_, source_), options_);
+    convertCellData();
     return false;
   }
   std::size_t globalCells() const override { return mesh_.cellCount(); }
@@ -83,6 +83,15 @@ class SerialFrameSource final : public FrameSource {
   void makeReportGlobal(RenderReport&) override {}
 
  private:
+  /// The scene's cell-only arrays as point data. Without a usable array, preparing the field
+  /// reports it, at the same point of the job as before such arrays were converted.
+  void convertCellData() {
+    try {
+      printWarnings(convertSceneCellData(mesh_, scene_, source_), options_);
+    } catch (const InputError&) {
+    }
+  }
+
   const SceneDesc& scene_;
   const RenderJobOptions& options_;
 };
