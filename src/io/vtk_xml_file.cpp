@@ -512,6 +512,12 @@ void VtkXmlFile::readFields(pugi::xml_node data, const Expected& expected, bool 
   }
   for (pugi::xml_node node : data.children("DataArray")) {
     const std::string name = node.attribute("Name").value();
+    // An array of a type vrf does not read (VTK's Bit and String arrays, ...) is passed over:
+    // it must not stop a load for an array nobody asked for (mesh/skipped_array.h).
+    if (const pugi::xml_attribute type = node.attribute("type"); type && !parseXmlScalarType(type.value())) {
+      skipped_.push_back({name, pointData, type.value()});
+      continue;
+    }
     RawArray array = readArray(node, expected);
     if (pointData && name == "GlobalNodeIds" && !isFloating(array.type)) {
       if (array.components != 1) fail(node, "NumberOfComponents must be 1, not " + std::to_string(array.components));
@@ -530,6 +536,12 @@ void VtkXmlFile::readFields(pugi::xml_node data, const Expected& expected, bool 
     field.sourceType = array.type;
     fields.add(std::move(field));
   }
+}
+
+std::vector<mesh::SkippedArray> VtkXmlFile::takeSkippedArrays() const {
+  std::vector<mesh::SkippedArray> taken = std::move(skipped_);
+  skipped_.clear();
+  return taken;
 }
 
 }  // namespace vrf::io::xml

@@ -17,6 +17,7 @@
 #include "vrf/core/scalar_type.h"
 #include "vrf/io/read_limits.h"
 #include "vrf/mesh/data_array.h"
+#include "vrf/mesh/skipped_array.h"
 
 namespace vrf::io::xml {
 
@@ -88,6 +89,8 @@ class VtkXmlFile {
   /// instead, or is dropped when `globalNodeIds` is null.
   void readFields(pugi::xml_node data, const Expected& expected, bool pointData, mesh::FieldSet& fields,
                   std::vector<std::int64_t>* globalNodeIds) const;
+  /// The arrays readFields passed over since the last call (types vrf does not read), in order.
+  std::vector<mesh::SkippedArray> takeSkippedArrays() const;
 
   /// The character data of an element; ParaView puts <InformationKey> children before it.
   /// Returns a view of the document's text when there is one run of it (the usual case, and a
@@ -114,6 +117,7 @@ class VtkXmlFile {
   bool multiPiece_ = false;
   std::size_t pieceIndex_ = 0;
   mutable MemoryEstimate memory_;  ///< Charged by the const decoding helpers.
+  mutable std::vector<mesh::SkippedArray> skipped_;  ///< Filled by readFields.
 };
 
 }  // namespace vrf::io::xml

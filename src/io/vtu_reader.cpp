@@ -72,7 +72,9 @@ class VtuParser : private xml::VtkXmlFile {
     readFields(piece.child("PointData"), {pointCount, "NumberOfPoints"}, true, builder.pointData(),
                &builder.globalNodeIds());
     readFields(piece.child("CellData"), {cellCount, "NumberOfCells"}, false, builder.cellData(), nullptr);
-    return builder.finish();
+    mesh::HexMesh mesh = builder.finish();
+    mesh.skippedArrays = takeSkippedArrays();
+    return mesh;
   }
 
   std::vector<Vec3f> readPoints(pugi::xml_node piece, std::uint64_t pointCount) const {
