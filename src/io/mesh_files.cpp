@@ -2,6 +2,7 @@
 
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
+#include "vrf/io/ensight_case.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/pvtu_reader.h"
 
@@ -10,6 +11,15 @@ namespace vrf::io {
 std::vector<std::filesystem::path> meshFiles(const std::filesystem::path& path) {
   std::vector<std::filesystem::path> files{path};
   std::error_code error;
+  if (lowerExtension(path) == ".case" && std::filesystem::is_regular_file(path, error)) {
+    try {
+      const std::vector<std::filesystem::path> members = parseEnsightCase(readWholeFile(path), path).allFiles();
+      files.insert(files.end(), members.begin(), members.end());
+    } catch (const InputError&) {
+      // Reported by the reader when the case is loaded.
+    }
+    return files;
+  }
   if (!isPartitionedMeshPath(path) || !std::filesystem::is_regular_file(path, error)) return files;
   try {
     const std::vector<std::filesystem::path> pieces = parsePvtuPieceList(readWholeFile(path), path);

@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "vrf/core/error.h"
+#include "vrf/io/ensight_reader.h"
 #include "vrf/io/input_file.h"
 #include "vrf/io/mesh_counts.h"
 #include "vrf/io/read_limits.h"
@@ -52,8 +53,13 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
     if (format) *format = "pvtu";
     return readPvtu(path, limits);
   }
+  if (ext == ".case") {
+    EnsightMesh ensight = readEnsight(path, 0, limits);
+    if (format) *format = ensight.binary ? "ensight-gold-binary" : "ensight-gold-ascii";
+    return std::move(ensight.mesh);
+  }
   if (ext != ".vtk" && ext != ".vtu")
-    throwInputError(path.string(), "", "unknown mesh format '" + ext + "' (expected .vtk, .vtu or .pvtu)");
+    throwInputError(path.string(), "", "unknown mesh format '" + ext + "' (expected .vtk, .vtu, .pvtu or .case)");
   if (ext == ".vtk") checkLegacyHead(path, limits);
   const std::string bytes = readInputFile(path);
   if (ext == ".vtu") {
@@ -68,9 +74,19 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
 
 LoadedMesh readMesh(const std::filesystem::path& path, const ReadOptions& options) {
   LoadedMesh loaded;
-  loaded.mesh = readMeshUnvalidated(path, &loaded.format, options.limits);
+  // An EnSight case's notes (the boundary parts it skipped) go out with the warnings.
+  std::vector<std::string> notes;
+  if (lowerExtension(path) == ".case") {
+    EnsightMesh ensight = readEnsight(path, 0, options.limits);
+    loaded.mesh = std::move(ensight.mesh);
+    loaded.format = ensight.binary ? "ensight-gold-binary" : "ensight-gold-ascii";
+    notes = std::move(ensight.notes);
+  } else {
+    loaded.mesh = readMeshUnvalidated(path, &loaded.format, options.limits);
+  }
   loaded.validation = mesh::validateMesh(loaded.mesh);
   loaded.warnings = mesh::enforceValidation(loaded.validation, options.validation, path.string());
+  loaded.warnings.insert(loaded.warnings.begin(), notes.begin(), notes.end());
   return loaded;
 }
 

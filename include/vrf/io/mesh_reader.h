@@ -1,5 +1,5 @@
 #pragma once
-/// \file Reads any supported mesh file (.vtk, .vtu, .pvtu) by its extension, then validates it.
+/// \file Reads any supported mesh file (.vtk, .vtu, .pvtu, EnSight Gold .case) by its extension, then validates it.
 
 #include <filesystem>
 #include <string>
@@ -22,7 +22,7 @@ struct LoadedMesh {
   mesh::HexMesh mesh;
   mesh::ValidationReport validation;
   std::vector<std::string> warnings;  ///< Under ValidationPolicy::Warn: one line per problem kind.
-  std::string format;                 ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu".
+  std::string format;                 ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu", "ensight-gold-binary", "ensight-gold-ascii".
 };
 
 /// True for a ".pvtu" path (any case): a partitioned file whose pieces can be read separately.
