@@ -63,24 +63,31 @@ Cursor::Cursor(std::string_view bytes, std::string source, Encoding encoding)
   }
   if (isFortranMarker(bytes_, 0) && (startsWithIgnoreCase(bytes_.substr(4), "Fortran Binary") ||
                                      (bytes_.size() >= 88 && isFortranMarker(bytes_, 84))))
+  {
+    binary_ = true;  // places in bytes
     fail("Fortran binary EnSight files are not supported; write the case as C Binary or ASCII");
+  }
   binary_ = false;
 }
 
-std::string Cursor::place() const {
-  if (binary_) return "byte " + std::to_string(pos_);
-  const auto end = bytes_.begin() + static_cast<std::ptrdiff_t>(std::min(pos_, bytes_.size()));
+std::string Cursor::place() const { return placeOf(pos_ == recordEnd_ ? recordStart_ : pos_); }
+
+std::string Cursor::placeOf(std::size_t at) const {
+  if (binary_) return "byte " + std::to_string(at);
+  const auto end = bytes_.begin() + static_cast<std::ptrdiff_t>(std::min(at, bytes_.size()));
   return "line " + std::to_string(std::count(bytes_.begin(), end, '\n') + 1);
 }
 
 void Cursor::fail(std::string_view what) const { throwInputError(source_, place(), what); }
+
+void Cursor::failHere(std::string_view what) const { throwInputError(source_, placeOf(pos_), what); }
 
 std::string_view Cursor::asciiLine() {
   // After numbers the position is inside their line: the rest of it must be blank.
   if (pos_ > 0 && pos_ < bytes_.size() && bytes_[pos_ - 1] != '\n') {
     const std::size_t eol = bytes_.find('\n', pos_);
     const std::string_view rest = bytes_.substr(pos_, eol == std::string_view::npos ? std::string_view::npos : eol - pos_);
-    if (!trimmed(rest).empty()) fail("unexpected text " + quote(trimmed(rest)) + " after the numbers of the line");
+    if (!trimmed(rest).empty()) failHere("unexpected text " + quote(trimmed(rest)) + " after the numbers of the line");
     pos_ = eol == std::string_view::npos ? bytes_.size() : eol + 1;
   }
   const std::size_t eol = bytes_.find('\n', pos_);
@@ -92,14 +99,19 @@ std::string_view Cursor::asciiLine() {
 
 std::string Cursor::readDescription(std::string_view what) {
   if (binary_) {
-    if (bytes_.size() - pos_ < kRecordBytes) fail("unexpected end of file, expected the " + std::string(what));
+    if (bytes_.size() - pos_ < kRecordBytes) failHere("unexpected end of file, expected the " + std::string(what));
     std::string_view record = bytes_.substr(pos_, kRecordBytes);
     record = record.substr(0, record.find('\0'));
+    recordStart_ = pos_;
     pos_ += kRecordBytes;
+    recordEnd_ = pos_;
     return std::string(trimmed(record));
   }
-  if (pos_ >= bytes_.size()) fail("unexpected end of file, expected the " + std::string(what));
-  return std::string(trimmed(asciiLine()));
+  if (pos_ >= bytes_.size()) failHere("unexpected end of file, expected the " + std::string(what));
+  const std::string_view line = asciiLine();
+  recordStart_ = static_cast<std::size_t>(line.data() - bytes_.data());
+  recordEnd_ = pos_;
+  return std::string(trimmed(line));
 }
 
 std::optional<std::string> Cursor::readKeyword() {
@@ -108,14 +120,18 @@ std::optional<std::string> Cursor::readKeyword() {
     return readDescription("next record");
   }
   while (pos_ < bytes_.size()) {
-    const std::string_view line = trimmed(asciiLine());
-    if (!line.empty()) return std::string(line);
+    const std::string_view line = asciiLine();
+    if (!trimmed(line).empty()) {
+      recordStart_ = static_cast<std::size_t>(line.data() - bytes_.data());
+      recordEnd_ = pos_;
+      return std::string(trimmed(line));
+    }
   }
   return std::nullopt;
 }
 
 std::uint32_t Cursor::rawWord(std::string_view what) {
-  if (bytes_.size() - pos_ < 4) fail("unexpected end of file, expected " + std::string(what));
+  if (bytes_.size() - pos_ < 4) failHere("unexpected end of file, expected " + std::string(what));
   const std::uint32_t word = wordAt(bytes_, pos_, bigEndian_);
   pos_ += 4;
   return word;
@@ -123,17 +139,17 @@ std::uint32_t Cursor::rawWord(std::string_view what) {
 
 std::string_view Cursor::asciiNumber(std::string_view what) {
   while (pos_ < bytes_.size() && isBlank(bytes_[pos_])) ++pos_;
-  if (pos_ >= bytes_.size()) fail("unexpected end of file, expected " + std::string(what));
+  if (pos_ >= bytes_.size()) failHere("unexpected end of file, expected " + std::string(what));
   return bytes_.substr(pos_);
 }
 
 std::int32_t Cursor::readPartNumber() {
   if (!binary_ || orderKnown_) {
     const std::int32_t number = readInt("the part number");
-    if (number < 1) fail("part number " + std::to_string(number) + " is not positive");
+    if (number < 1) failHere("part number " + std::to_string(number) + " is not positive");
     return number;
   }
-  if (bytes_.size() - pos_ < 4) fail("unexpected end of file, expected the part number");
+  if (bytes_.size() - pos_ < 4) failHere("unexpected end of file, expected the part number");
   const auto little = static_cast<std::int32_t>(wordAt(bytes_, pos_, false));
   const auto big = static_cast<std::int32_t>(wordAt(bytes_, pos_, true));
   // The part number is small, so only one byte order makes it plausible (VTK decides the same way).
@@ -142,7 +158,7 @@ std::int32_t Cursor::readPartNumber() {
   } else if (big >= 1 && big <= kMaxPartNumber) {
     bigEndian_ = true;
   } else {
-    fail("part number " + std::to_string(little) + " (byte-swapped " + std::to_string(big) +
+    failHere("part number " + std::to_string(little) + " (byte-swapped " + std::to_string(big) +
          ") is not in [1, " + std::to_string(kMaxPartNumber) + "] in either byte order: not an EnSight Gold C Binary part");
   }
   orderKnown_ = true;
@@ -160,7 +176,7 @@ std::int32_t Cursor::readInt(std::string_view what) {
   const bool separated = end == text.data() + text.size() || isBlank(*end);
   if (ec != std::errc() || !separated || value < INT32_MIN || value > INT32_MAX) {
     const std::size_t length = std::min(text.find_first_of(" \t\r\n"), text.size());
-    fail("expected an integer (" + std::string(what) + "), got " + quote(text.substr(0, length)));
+    failHere("expected an integer (" + std::string(what) + "), got " + quote(text.substr(0, length)));
   }
   pos_ += static_cast<std::size_t>(end - text.data());
   return static_cast<std::int32_t>(value);
@@ -186,7 +202,7 @@ float Cursor::readFloat(std::string_view what) {
       end == text.data() + text.size() || isBlank(*end) || *end == '-' || *end == '+';
   if (ec != std::errc() || !separated) {
     const std::size_t length = std::min(text.find_first_of(" \t\r\n"), text.size());
-    fail("expected a number (" + std::string(what) + "), got " + quote(text.substr(0, length)));
+    failHere("expected a number (" + std::string(what) + "), got " + quote(text.substr(0, length)));
   }
   pos_ += static_cast<std::size_t>(end - text.data());
   return value;
@@ -197,13 +213,13 @@ void Cursor::requireValues(std::uint64_t count, std::string_view what) const {
   // Binary values are 4 bytes; an ASCII value is at least one character and a separator.
   const std::uint64_t room = binary_ ? left / 4 : (left + 1) / 2;
   if (count > room)
-    fail(std::to_string(count) + " values of " + std::string(what) + " declared, but only " + std::to_string(left) +
+    failHere(std::to_string(count) + " values of " + std::string(what) + " declared, but only " + std::to_string(left) +
          " bytes are left in the file");
 }
 
 std::uint64_t Cursor::readCount(std::string_view what, std::uint64_t valuesPerItem) {
   const std::int32_t count = readInt(what);
-  if (count < 0) fail("negative count " + std::to_string(count) + " of " + std::string(what));
+  if (count < 0) failHere("negative count " + std::to_string(count) + " of " + std::string(what));
   requireValues(saturatingProduct(static_cast<std::uint64_t>(count), valuesPerItem), what);
   return static_cast<std::uint64_t>(count);
 }

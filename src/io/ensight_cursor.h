@@ -46,14 +46,18 @@ class Cursor {
   /// InputError unless `count` more values can lie in what is left of the file.
   void requireValues(std::uint64_t count, std::string_view what) const;
 
-  /// "byte N" or "line N" of the read position.
+  /// "byte N" or "line N" of the read position, or of the record just read.
   std::string place() const;
+  /// InputError at place() (an error about the record just read, or about the read position).
   [[noreturn]] void fail(std::string_view what) const;
 
   /// Largest part number taken as plausible when the byte order is found.
   static constexpr std::int32_t kMaxPartNumber = 65536;
 
  private:
+  std::string placeOf(std::size_t at) const;
+  /// InputError at the read position (a value that is missing or malformed).
+  [[noreturn]] void failHere(std::string_view what) const;
   std::uint32_t rawWord(std::string_view what);
   std::string_view asciiLine();
   std::string_view asciiNumber(std::string_view what);
@@ -61,6 +65,9 @@ class Cursor {
   std::string_view bytes_;
   std::string source_;
   std::size_t pos_ = 0;
+  /// The last string record read, [start, end): named in errors raised right after it.
+  std::size_t recordStart_ = 0;
+  std::size_t recordEnd_ = std::string_view::npos;
   bool binary_ = false;
   bool orderKnown_ = false;
   bool bigEndian_ = false;
