@@ -60,6 +60,7 @@ for target in "${fuzz_targets[@]}"; do
       find tests/corpus tests/data -type f \( -name '*.vtk' -o -name '*.vtu' -o -name '*.pvtu' \) \
         -exec cp {} "$work"/ \; ;;
     exr_fuzz) cp tests/data/regression/*.exr "$work"/ ;;
+    ensight_fuzz) cp tests/fuzz/seeds/ensight/* "$work"/ ;;
     scene_fuzz) cp scenes/*.json tests/data/regression/*.json tests/fuzz/seeds/scene/* "$work"/ ;;
     camera_file_fuzz) cp tests/fuzz/seeds/camera_file/*.session tests/fuzz/seeds/camera_file/*.pvcc \
                          tests/fuzz/seeds/camera_file/*.json "$work"/ ;;
