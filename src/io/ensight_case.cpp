@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "vrf/core/error.h"
@@ -240,13 +241,10 @@ class CaseParser {
     variable.fileName = t[t.size() - 1];
     const bool pointKind =
         variable.kind == EnsightVariableKind::ScalarPerNode || variable.kind == EnsightVariableKind::VectorPerNode;
-    for (const EnsightVariable& other : case_.variables) {
-      const bool otherPoint =
-          other.kind == EnsightVariableKind::ScalarPerNode || other.kind == EnsightVariableKind::VectorPerNode;
-      if (other.name == variable.name && otherPoint == pointKind)
-        fail(line, "a second " + std::string(pointKind ? "per-node" : "per-element") + " variable named '" +
-                       shortText(variable.name) + "' (line " + std::to_string(other.line) + ")");
-    }
+    const auto [earlier, inserted] = variableLines_.emplace(std::make_pair(variable.name, pointKind), line.number);
+    if (!inserted)
+      fail(line, "a second " + std::string(pointKind ? "per-node" : "per-element") + " variable named '" +
+                     shortText(variable.name) + "' (line " + std::to_string(earlier->second) + ")");
     checkName(line, variable.fileName, variable.timeSet);
     case_.variables.push_back(std::move(variable));
   }
@@ -274,9 +272,10 @@ class CaseParser {
       EnsightTimeSet set;
       set.number = timeSetNumber(line, t[0]);
       set.line = line.number;
-      for (const EnsightTimeSet& other : case_.timeSets)
-        if (other.number == set.number)
-          fail(line, "time set " + std::to_string(set.number) + " is defined twice (line " + std::to_string(other.line) + ")");
+      const auto [earlier, inserted] = timeSetIndex_.emplace(set.number, case_.timeSets.size());
+      if (!inserted)
+        fail(line, "time set " + std::to_string(set.number) + " is defined twice (line " +
+                       std::to_string(case_.timeSets[earlier->second].line) + ")");
       case_.timeSets.push_back(std::move(set));
       return;
     }
@@ -345,20 +344,29 @@ class CaseParser {
           throwInputError(source_, place, "filename numbers from start and increment become negative");
       }
     }
+    const auto find = [&](int number) -> const EnsightTimeSet* {
+      const auto it = timeSetIndex_.find(number);
+      return it == timeSetIndex_.end() ? nullptr : &case_.timeSets[it->second];
+    };
     const auto check = [&](int number, int line) {
-      if (number != 0 && !case_.findTimeSet(number))
+      if (number != 0 && !find(number))
         throwInputError(source_, lineName(line), "time set " + std::to_string(number) + " is not defined in TIME");
     };
     check(case_.geometryTimeSet, case_.geometryLine);
     for (const EnsightVariable& v : case_.variables) check(v.timeSet, v.line);
-    // vrf renders one frame per step: every transient file must follow the same times.
+    // vrf renders one frame per step: every transient file must follow the same times (each time
+    // set compared once).
     const EnsightTimeSet* timeline = nullptr;
+    std::set<int> agreeing;
     const auto same = [&](int number, int line) {
-      const EnsightTimeSet* set = case_.findTimeSet(number);
-      if (!set) return;
+      const EnsightTimeSet* set = find(number);
+      if (!set || agreeing.count(number)) return;
       if (!timeline) {
         timeline = set;
-      } else if (set->times != timeline->times) {
+        agreeing.insert(number);
+      } else if (set->times == timeline->times) {
+        agreeing.insert(number);
+      } else {
         throwInputError(source_, lineName(line),
                         "time set " + std::to_string(set->number) + " has other times than time set " +
                             std::to_string(timeline->number) + "; vrf needs one timeline for all files");
@@ -370,6 +378,8 @@ class CaseParser {
 
   std::vector<CaseLine> lines_;
   std::size_t next_ = 0;
+  std::map<int, std::size_t> timeSetIndex_;                   ///< Time set number -> index.
+  std::map<std::pair<std::string, bool>, int> variableLines_;  ///< (name, per node) -> line.
   std::string source_;
   std::uint64_t textSize_ = 0;
   bool formatSeen_ = false;
@@ -435,6 +445,12 @@ fs::path EnsightCase::variablePath(const EnsightVariable& variable, std::uint64_
 }
 
 std::vector<fs::path> EnsightCase::allFiles() const {
+  // A short hostile .case can declare many steps and many variables: their product is bounded.
+  constexpr std::uint64_t kMaxFiles = 1000000;
+  if (saturatingProduct(stepCount(), variables.size() + 1) > kMaxFiles)
+    throwInputError(path.string(), "", std::to_string(stepCount()) + " steps of " + std::to_string(variables.size() + 1) +
+                                           " files each are more than the " + std::to_string(kMaxFiles) +
+                                           " files vrf lists for a case");
   std::vector<fs::path> files;
   std::set<fs::path> seen;
   const auto add = [&](fs::path file) {

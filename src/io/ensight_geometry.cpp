@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <unordered_map>
 
 #include "ensight_cursor.h"
 #include "vrf/core/error.h"
@@ -183,14 +184,17 @@ EnsightGeometry parseEnsightGeometry(std::string_view bytes, const std::string& 
     keyword = c.readKeyword();
   }
   std::map<std::string, std::uint64_t> other3d;
+  std::unordered_map<int, std::size_t> partIndex;  // part number -> index: each number once
   std::uint64_t hexa8Total = 0;
   std::uint64_t nodeTotal = 0;
+  constexpr std::size_t kSkippedPartNotes = 5;
+  std::size_t skippedParts = 0;
   while (keyword) {
     if (*keyword != "part") c.fail("expected 'part', got '" + keyword->substr(0, 40) + "'");
     EnsightPart part;
     part.number = c.readPartNumber();
-    for (const EnsightPart& earlier : geometry.parts)
-      if (earlier.number == part.number) c.fail("part " + std::to_string(part.number) + " appears twice");
+    if (!partIndex.emplace(part.number, geometry.parts.size()).second)
+      c.fail("part " + std::to_string(part.number) + " appears twice");
     part.description = c.readDescription("part description");
     keyword = c.readKeyword();
     if (keyword && keyword->starts_with("block"))
@@ -214,10 +218,12 @@ EnsightGeometry parseEnsightGeometry(std::string_view bytes, const std::string& 
     if (reader.ghostBlocks() > 0)
       geometry.notes.push_back(source + ": " + name + ": ghost element blocks (g_ types) skipped");
     if (!reader.volume()) {
-      geometry.notes.push_back(source + ": " + name + ": skipped, it has no 3-D elements (" +
-                               (reader.lowerDimensional().empty() ? std::string("none")
-                                                                  : countList(reader.lowerDimensional())) +
-                               "; a boundary patch or surface)");
+      ++skippedParts;
+      if (skippedParts <= kSkippedPartNotes)
+        geometry.notes.push_back(source + ": " + name + ": skipped, it has no 3-D elements (" +
+                                 (reader.lowerDimensional().empty() ? std::string("none")
+                                                                    : countList(reader.lowerDimensional())) +
+                                 "; a boundary patch or surface)");
     } else {
       if (!reader.lowerDimensional().empty())
         geometry.notes.push_back(source + ": " + name + ": its " + countList(reader.lowerDimensional()) +
@@ -229,6 +235,10 @@ EnsightGeometry parseEnsightGeometry(std::string_view bytes, const std::string& 
     }
     geometry.parts.push_back(std::move(part));
   }
+  // Solvers write a part per boundary patch, hundreds at times: the first few are named.
+  if (skippedParts > kSkippedPartNotes)
+    geometry.notes.push_back(source + ": " + std::to_string(skippedParts - kSkippedPartNotes) +
+                             " more parts without 3-D elements skipped");
   if (!other3d.empty()) {
     std::uint64_t total = hexa8Total;
     for (const auto& [type, count] : other3d) total += count;
@@ -308,6 +318,8 @@ void parseEnsightVariable(std::string_view bytes, const std::string& source, Ens
                                                       std::numeric_limits<float>::quiet_NaN()),
                  ScalarType::Float32};
   }
+  std::unordered_map<int, std::size_t> partIndex;
+  for (std::size_t i = 0; i < geometry.parts.size(); ++i) partIndex.emplace(geometry.parts[i].number, i);
   std::vector<bool> partSeen(geometry.parts.size(), false);
   // Per element: which blocks of each part have had their values.
   std::vector<std::vector<bool>> blockSeen(geometry.parts.size());
@@ -316,14 +328,18 @@ void parseEnsightVariable(std::string_view bytes, const std::string& source, Ens
   while (keyword) {
     if (*keyword != "part") c.fail("expected 'part', got '" + keyword->substr(0, 40) + "'");
     const std::int32_t number = c.readPartNumber();
-    const auto it = std::find_if(geometry.parts.begin(), geometry.parts.end(),
-                                 [&](const EnsightPart& p) { return p.number == number; });
-    if (it == geometry.parts.end()) c.fail("part " + std::to_string(number) + " is not in the geometry file");
-    const auto index = static_cast<std::size_t>(it - geometry.parts.begin());
-    const EnsightPart& part = *it;
+    const auto it = partIndex.find(number);
+    if (it == partIndex.end()) c.fail("part " + std::to_string(number) + " is not in the geometry file");
+    const std::size_t index = it->second;
+    const EnsightPart& part = geometry.parts[index];
     if (partSeen[index]) c.fail(partName(part) + " appears twice");
     partSeen[index] = true;
     blockSeen[index].assign(part.blocks.size(), false);
+    // Block indices of each type, in geometry order, and how many of them have had their values.
+    std::unordered_map<std::string, std::vector<std::size_t>> blocksOfType;
+    std::unordered_map<std::string, std::size_t> usedOfType;
+    if (!perNode)
+      for (std::size_t b = 0; b < part.blocks.size(); ++b) blocksOfType[part.blocks[b].type].push_back(b);
     keyword = c.readKeyword();
     if (perNode) {
       if (keyword && keyword->starts_with("block"))
@@ -345,14 +361,12 @@ void parseEnsightVariable(std::string_view bytes, const std::string& source, Ens
     while (keyword && *keyword != "part") {
       const BlockHeader header = blockHeader(c, *keyword);
       // Blocks of one type are matched in geometry order.
-      std::size_t b = 0;
-      while (b < part.blocks.size() && (blockSeen[index][b] || part.blocks[b].type != header.type)) ++b;
-      if (b == part.blocks.size())
-        c.fail(partName(part) + " has no " + (std::count_if(part.blocks.begin(), part.blocks.end(),
-                                                            [&](const EnsightPart::Block& k) { return k.type == header.type; })
-                                                  ? "further "
-                                                  : "") +
-               "'" + header.type.substr(0, 40) + "' block in the geometry file");
+      const auto ofType = blocksOfType.find(header.type);
+      std::size_t& used = usedOfType[header.type];
+      if (ofType == blocksOfType.end() || used == ofType->second.size())
+        c.fail(partName(part) + " has no " + (ofType != blocksOfType.end() ? "further " : "") + "'" +
+               header.type.substr(0, 40) + "' block in the geometry file");
+      const std::size_t b = ofType->second[used++];
       blockSeen[index][b] = true;
       const EnsightPart::Block& block = part.blocks[b];
       const Undefined undef = readUndefined(c, header);

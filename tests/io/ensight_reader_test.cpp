@@ -467,6 +467,20 @@ TEST(EnsightGeometryErrors, SurfaceElementsInAVolumePartAreSkippedWithANote) {
   EXPECT_EQ(geometry.notes[1], "g: part 1 \"volume\": its 2 quad4 elements are skipped (vrf keeps the 3-D elements)");
 }
 
+TEST(EnsightGeometryErrors, ManyBoundaryPartsAreSummedUpInOneNote) {
+  std::string g = "d1\nd2\nnode id off\nelement id off\n";
+  for (int part = 1; part <= 8; ++part)
+    g += "part\n" + std::to_string(part) + "\npatch" + std::to_string(part) + "\ncoordinates\n3\n0\n1\n0\n0\n0\n1\n0\n0\n0\n"
+         "tria3\n1\n1 2 3\n";
+  MemoryEstimate memory(std::uint64_t{1} << 30, "g");
+  const EnsightGeometry geometry = parseEnsightGeometry(g, "g", memory);
+  EXPECT_TRUE(geometry.pieces.empty());
+  EXPECT_EQ(mergeEnsightPieces(geometry, "g").cellCount(), 0u);
+  ASSERT_EQ(geometry.notes.size(), 6u);
+  EXPECT_EQ(geometry.notes[4], "g: part 5 \"patch5\": skipped, it has no 3-D elements (1 tria3; a boundary patch or surface)");
+  EXPECT_EQ(geometry.notes[5], "g: 3 more parts without 3-D elements skipped");
+}
+
 TEST(EnsightGeometryErrors, UnknownElementTypeStructuredPartAndFortranAreRefused) {
   EXPECT_EQ(parseError(binaryGeometry({{"hexa9", 1, 9}})),
             "g: byte 744: unknown element type 'hexa9' in part 1 \"volume\"");
