@@ -1,6 +1,7 @@
 // EnSight Gold geometry and variable files (ensight_reader.h): the parts, their coordinates and
 // element blocks, and the per-node and per-element values that follow the same layout.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -52,7 +53,16 @@ std::optional<BlockType> findBlockType(std::string_view name) {
 
 /// "node id given" -> whether ids are listed in the file (given and ignore list them; off and
 /// assign do not).
-bool idsListed(const Cursor& cursor, const std::string& line, std::string_view kind) {
+bool idsListed(const Cursor& cursor, const std::string& record, std::string_view kind) {
+  // Writers differ in case and spacing ("node id  given", "Node ID Given").
+  std::string line;
+  for (char ch : record) {
+    if (ch == ' ' || ch == '\t') {
+      if (!line.empty() && line.back() != ' ') line += ' ';
+    } else {
+      line += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    }
+  }
   const std::string prefix = std::string(kind) + " id ";
   if (!line.starts_with(prefix))
     cursor.fail("expected '" + prefix + "<off|given|assign|ignore>', got '" + line.substr(0, 40) + "'");

@@ -280,7 +280,7 @@ std::map<std::string, std::string> binaryFiles(const HandCase& hand, bool bigEnd
   g.text("hand-written");
   g.text("binary geometry");
   g.text("node id given");
-  g.text("element id given");
+  g.text("Element ID  given");  // case and spacing as some writers have them
   v.text("velocity per node");
   c.text("cell scalar");
   for (const HandCase::Part& part : hand.parts) {
