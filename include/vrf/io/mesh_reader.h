@@ -1,6 +1,6 @@
 #pragma once
-/// \file Reads any supported mesh file (.vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti)
-/// by its extension, then validates it.
+/// \file Reads any supported mesh file (.vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti,
+/// EnSight Gold .case) by its extension, then validates it.
 
 #include <filesystem>
 #include <string>
@@ -23,7 +23,7 @@ struct LoadedMesh {
   mesh::HexMesh mesh;
   mesh::ValidationReport validation;
   std::vector<std::string> warnings;  ///< Under ValidationPolicy::Warn: one line per problem kind; then a note per skipped array.
-  std::string format;  ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu", "vts", ..., "pvti".
+  std::string format;  ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu", "vts", ..., "pvti", "ensight-gold-binary", "ensight-gold-ascii".
 };
 
 /// True for a ".pvtu" path (any case): a partitioned file whose pieces can be read separately.
