@@ -32,7 +32,8 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/core/version.h.in
 vrf_add_module(core DEPS Eigen3::Eigen PRIVATE_DEPS TBB::tbb)
 target_include_directories(vrf_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 vrf_add_module(mesh DEPS vrf::core)
-vrf_add_module(io DEPS vrf::mesh PRIVATE_DEPS pugixml::pugixml ZLIB::ZLIB)
+# Exodus II and CGNS are included only by src/io/exodus_reader.cpp and src/io/cgns_reader.cpp.
+vrf_add_module(io DEPS vrf::mesh PRIVATE_DEPS pugixml::pugixml ZLIB::ZLIB vrf_exodusii vrf_cgns)
 vrf_add_module(gen DEPS vrf::io)
 vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG TIFF::TIFF)
 vrf_add_module(field DEPS vrf::mesh)

@@ -4,6 +4,8 @@
 #include <cctype>
 
 #include "vrf/core/error.h"
+#include "vrf/io/cgns_reader.h"
+#include "vrf/io/exodus_reader.h"
 #include "vrf/io/input_file.h"
 #include "vrf/io/mesh_counts.h"
 #include "vrf/io/read_limits.h"
@@ -46,14 +48,37 @@ std::string lowerExtension(const std::filesystem::path& path) {
 
 bool isPartitionedMeshPath(const std::filesystem::path& path) { return lowerExtension(path) == ".pvtu"; }
 
-mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string* format, const ReadLimits& limits) {
+bool isExodusPath(const std::filesystem::path& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".exo" || ext == ".e" || ext == ".ex2";
+}
+
+bool isCgnsPath(const std::filesystem::path& path) { return lowerExtension(path) == ".cgns"; }
+
+std::vector<double> meshTimeValues(const std::filesystem::path& path) {
+  if (isExodusPath(path)) return exodusTimeValues(path);
+  if (isCgnsPath(path)) return cgnsTimeValues(path);
+  return {};
+}
+
+mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string* format, const ReadLimits& limits,
+                                  std::size_t timeStep, std::vector<std::string>* notes) {
   const std::string ext = lowerExtension(path);
   if (ext == ".pvtu") {
     if (format) *format = "pvtu";
     return readPvtu(path, limits);
   }
+  if (isExodusPath(path)) {
+    if (format) *format = "exodus";
+    return readExodus(path, timeStep, limits, notes);
+  }
+  if (isCgnsPath(path)) {
+    if (format) *format = "cgns";
+    return readCgns(path, timeStep, limits, notes);
+  }
   if (ext != ".vtk" && ext != ".vtu")
-    throwInputError(path.string(), "", "unknown mesh format '" + ext + "' (expected .vtk, .vtu or .pvtu)");
+    throwInputError(path.string(), "",
+                    "unknown mesh format '" + ext + "' (expected .vtk, .vtu, .pvtu, .exo, .e, .ex2 or .cgns)");
   if (ext == ".vtk") checkLegacyHead(path, limits);
   const std::string bytes = readInputFile(path);
   if (ext == ".vtu") {
@@ -68,9 +93,11 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
 
 LoadedMesh readMesh(const std::filesystem::path& path, const ReadOptions& options) {
   LoadedMesh loaded;
-  loaded.mesh = readMeshUnvalidated(path, &loaded.format, options.limits);
+  std::vector<std::string> notes;
+  loaded.mesh = readMeshUnvalidated(path, &loaded.format, options.limits, options.timeStep, &notes);
   loaded.validation = mesh::validateMesh(loaded.mesh);
   loaded.warnings = mesh::enforceValidation(loaded.validation, options.validation, path.string());
+  loaded.notes = std::move(notes);
   return loaded;
 }
 
