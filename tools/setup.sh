@@ -9,6 +9,7 @@ packages=(
   libembree-dev libtbb-dev libeigen3-dev libgsl-dev libopenexr-dev
   libopenmpi-dev openmpi-bin libpugixml-dev nlohmann-json3-dev libcli11-dev
   libpng-dev libtiff-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libexodusii-dev libnetcdf-dev libcgns-dev
   python3 python3-matplotlib
 )
 
