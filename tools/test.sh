@@ -66,6 +66,8 @@ for target in "${fuzz_targets[@]}"; do
     png_fuzz) cp "$seeds"/*.png "$work"/ ;;
     tiff_fuzz) cp "$seeds"/*.tif "$work"/ ;;
     ppm_fuzz) cp "$seeds"/*.ppm "$work"/ ;;
+    exodus_fuzz) cp tests/data/real/*.exo "$work"/ ;;
+    cgns_fuzz) cp tests/data/real/*.cgns "$work"/ ;;
     *) echo "fuzz: $target has no seed rule in tools/test.sh"; exit 1 ;;
   esac
   if [ -z "$(ls -A "$work")" ]; then echo "fuzz: $target has no seeds"; exit 1; fi

@@ -5,14 +5,22 @@
 # names the tools and versions. Needs Debian 12's python3-vtk9 and openfoam packages.
 #   tests/data/real/make_fixtures.sh            # both
 #   tests/data/real/make_fixtures.sh vtk|openfoam
+#   tests/data/real/make_fixtures.sh exodus-cgns   # needs paraview (pvpython) and cgns-convert
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 foam_out=$(cd "$here/../openfoam" 2>/dev/null && pwd || { mkdir -p "$here/../openfoam" && cd "$here/../openfoam" && pwd; })
 what=${1:-all}
 
 if [ "$what" = all ] || [ "$what" = vtk ]; then
-  rm -f "$here"/*.vtk "$here"/*.vtu "$here"/*.pvtu
+  for f in "$here"/*.vtk "$here"/*.vtu "$here"/*.pvtu; do  # box_t0.vtu belongs to exodus-cgns
+    [ "$(basename "$f")" = box_t0.vtu ] || rm -f "$f"
+  done
   /usr/bin/python3 "$here/make_vtk_fixtures.py" "$here"
+fi
+
+if [ "$what" = all ] || [ "$what" = exodus-cgns ]; then
+  rm -f "$here"/*.exo "$here"/*.cgns "$here"/box_t0.vtu
+  /usr/bin/pvpython "$here/make_exodus_cgns_fixtures.py" "$here"
 fi
 
 [ "$what" = all ] || [ "$what" = openfoam ] || exit 0

@@ -1,0 +1,28 @@
+// libFuzzer target for the Exodus reader (libexodusii over netCDF): any input must give a mesh or an
+// InputError, never a crash, a sanitizer report, an InternalError or a huge allocation. The
+// library reads files by name, so each input is written to a temporary file first. Seeds:
+// tests/data/real/*.exo (tools/test.sh).
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "fuzz_outcome.h"
+#include "vrf/io/exodus_reader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("vrf_exodus_fuzz_" + std::to_string(::getpid()) + ".exo");
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  }
+  vrf::io::ReadLimits limits;
+  limits.memoryBudgetBytes = vrf::fuzz::kFuzzMemoryBudget;
+  vrf::fuzz::expectResultOrInputError([&] { (void)vrf::io::readExodus(path, 0, limits); });
+  vrf::fuzz::expectResultOrInputError([&] { (void)vrf::io::exodusTimeValues(path); });
+  return 0;
+}
