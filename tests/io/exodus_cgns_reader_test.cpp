@@ -144,6 +144,21 @@ TEST(ExodusReader, KeepsBothHex8BlocksInBlockOrder) {
   }
 }
 
+TEST(ExodusReader, RejectsTetrahedraWithTheirCountAndSkipsSurfaceBlocksWithANote) {
+  // box_mixed.exo: 72 HEX8, 2 TETRA, 3 quads (VTK_QUAD); box_quads.exo: the same without tets.
+  const std::string message = errorOf([] { readMesh(kReal / "box_mixed.exo"); });
+  EXPECT_NE(message.find("box_mixed.exo: element blocks: 2 of 77 elements are not HEX8 (2 TETRA (4 nodes), 72 HEX8)"),
+            std::string::npos)
+      << message;
+  std::vector<std::string> notes;
+  const mesh::HexMesh m = readExodus(kReal / "box_quads.exo", 0, defaultReadLimits(), &notes);
+  EXPECT_EQ(m.cellCount(), kCells);
+  EXPECT_EQ(m.nodeCount(), kNodes);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find(": 3 QUAD"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("elements skipped (not volume cells)"), std::string::npos) << notes[0];
+}
+
 TEST(ExodusReader, RefusesAStepPastTheLast) {
   const std::string message = errorOf([] { readExodus(kReal / "box.exo", 3, defaultReadLimits()); });
   EXPECT_NE(message.find("box.exo: time steps: step 3 requested; the file has 3"), std::string::npos) << message;
@@ -218,6 +233,14 @@ TEST(CgnsReader, MergesTwoStructuredZonesOfPlot3dToCgnsAlongTheirSharedFace) {
   ASSERT_NE(density, nullptr);
   for (float value : density->values) EXPECT_EQ(value, 1.0f);
   EXPECT_TRUE(cgnsTimeValues(kReal / "box_zones.cgns").empty()) << "no BaseIterativeData";
+}
+
+TEST(CgnsReader, RejectsATetraZoneWithTheCountOfEachType) {
+  // box_tets.cgns: tecplot_to_cgns on a BRICK zone of 72 and a TETRAHEDRON zone of 2.
+  const std::string message = errorOf([] { readMesh(kReal / "box_tets.cgns"); });
+  EXPECT_NE(message.find("box_tets.cgns: sections: 2 volume elements are not HEXA_8 (2 TETRA_4, 72 HEXA_8)"),
+            std::string::npos)
+      << message;
 }
 
 TEST(CgnsReader, RefusesAStepPastTheLast) {

@@ -28,6 +28,11 @@ Files:
   box_zones.cgns          plot3d_to_cgns -c on a formatted two-block Plot3D grid and Q file
                           (blocks i = 0..3 and 3..6, sharing the face i = 3; density 1, momentum
                           = Velocity at t = 0), so two structured zones with VelocityX/Y/Z
+  box_mixed.exo           vtkExodusIIWriter, t = 0: the box plus 2 tetrahedra (VTK_TETRA) and 3 quads
+                          (VTK_QUAD) on the faces, so blocks HEX8, TETRA4 and a surface block
+  box_quads.exo           the same without the tetrahedra: HEX8 and a surface block
+  box_tets.cgns           tecplot_to_cgns on two Tecplot zones: the box (BRICK) and 2 tetrahedra
+                          (FETETRAHEDRON): a HEXA_8 zone and a TETRA_4 zone
 The Plot3D and Tecplot text files are this script's input to the CGNS tools and are deleted
 afterwards. The Exodus file's title holds the time it was written, so a re-run differs there.
 """
@@ -156,7 +161,26 @@ def write_plot3d(xyz_path, q_path):
             q.write(" ".join("2.5" for _ in nodes) + "\n")
 
 
-def write_tecplot(path):
+def with_extras(grid, tets, quads):
+    """The box plus `tets` tetrahedra and `quads` quads built on its corner nodes (new cells get
+    block ids 3, 4 and cell value 0)."""
+    from vtkmodules.vtkCommonDataModel import VTK_QUAD, VTK_TETRA
+    out = vtkUnstructuredGrid()
+    out.DeepCopy(grid)
+    c = out.GetCellData().GetArray("c")
+    blocks = out.GetCellData().GetArray("ElementBlockIds")
+    for t in range(tets):
+        out.InsertNextCell(VTK_TETRA, 4, [node_id(t, 0, 0), node_id(t + 1, 0, 0), node_id(t, 1, 0), node_id(t, 0, 1)])
+        c.InsertNextValue(0.0)
+        blocks.InsertNextValue(3)
+    for q in range(quads):
+        out.InsertNextCell(VTK_QUAD, 4, [node_id(q, 0, 0), node_id(q + 1, 0, 0), node_id(q + 1, 0, 1), node_id(q, 0, 1)])
+        c.InsertNextValue(0.0)
+        blocks.InsertNextValue(4)
+    return out
+
+
+def write_tecplot(path, tet_zone=False):
     """One FEPOINT zone of BRICK elements (1-based node numbers, VTK_HEXAHEDRON corner order)."""
     with open(path, "w") as f:
         f.write('TITLE = "box"\nVARIABLES = "X" "Y" "Z" "VelocityX" "VelocityY" "VelocityZ" "p"\n')
@@ -172,6 +196,11 @@ def write_tecplot(path):
                     n = lambda a, b, d: node_id(i + a, j + b, k + d) + 1
                     f.write(" ".join(str(v) for v in (n(0, 0, 0), n(1, 0, 0), n(1, 1, 0), n(0, 1, 0),
                                                        n(0, 0, 1), n(1, 0, 1), n(1, 1, 1), n(0, 1, 1))) + "\n")
+        if tet_zone:  # two tetrahedra below the box (z < 0), their own 5 nodes
+            f.write('ZONE T="tets", N=5, E=2, F=FEPOINT, ET=TETRAHEDRON\n')
+            for x, y, z in ((0, 0, -0.5), (0.25, 0, -0.5), (0, 0.25, -0.5), (0, 0, -1), (0.25, 0.25, -0.5)):
+                f.write(" ".join(repr(float(v)) for v in (x, y, z, y, -x, 0.5 * z, x * y + z)) + "\n")
+            f.write("1 2 3 4\n2 5 3 4\n")
 
 
 def main(out):
@@ -183,6 +212,12 @@ def main(out):
     exo.SetFileName(os.path.join(out, "box.exo"))
     exo.WriteAllTimeStepsOn()
     check(exo.Write() == 1, "box.exo")
+
+    for name, tets in (("box_mixed.exo", 2), ("box_quads.exo", 0)):
+        extra = vtkExodusIIWriter()
+        extra.SetInputData(with_extras(box(0.0), tets, 3))
+        extra.SetFileName(os.path.join(out, name))
+        check(extra.Write() == 1, name)
 
     vtu = vtkXMLUnstructuredGridWriter()
     vtu.SetInputData(box(0.0))
@@ -212,6 +247,11 @@ def main(out):
             os.remove(target)
         subprocess.run(["tecplot_to_cgns", tecplot, target], check=True, stdout=subprocess.DEVNULL)
         subprocess.run(["convert_location", "-c", "-S", "CellData", target], check=True, stdout=subprocess.DEVNULL)
+        write_tecplot(tecplot, tet_zone=True)
+        target = os.path.join(out, "box_tets.cgns")
+        if os.path.exists(target):
+            os.remove(target)
+        subprocess.run(["tecplot_to_cgns", tecplot, target], check=True, stdout=subprocess.DEVNULL)
 
 
 if __name__ == "__main__":
