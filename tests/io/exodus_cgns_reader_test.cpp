@@ -243,6 +243,17 @@ TEST(CgnsReader, RejectsATetraZoneWithTheCountOfEachType) {
       << message;
 }
 
+TEST(CgnsReader, SkipsAQuadZoneWithANoteAndMergesItsNodesIntoTheBox) {
+  // box_faces.cgns: the BRICK zone and a zone of 3 QUADRILATERALs on the face y = 0, whose 8
+  // nodes repeat box nodes.
+  std::vector<std::string> notes;
+  const mesh::HexMesh m = readCgns(kReal / "box_faces.cgns", 0, defaultReadLimits(), &notes);
+  expectBox(m, 0.0, false, false, "box_faces.cgns");
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("box_faces.cgns: zone 'faces': section"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find(": 3 QUAD_4 elements skipped (not volume cells)"), std::string::npos) << notes[0];
+}
+
 TEST(CgnsReader, RefusesAStepPastTheLast) {
   const std::string message = errorOf([] { readCgns(kReal / "box.cgns", 1, defaultReadLimits()); });
   EXPECT_NE(message.find("box.cgns: BaseIterativeData: step 1 requested; the file has 1"), std::string::npos) << message;
