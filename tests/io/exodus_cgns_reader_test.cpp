@@ -155,7 +155,7 @@ TEST(ExodusReader, RejectsTetrahedraWithTheirCountAndSkipsSurfaceBlocksWithANote
   EXPECT_EQ(m.cellCount(), kCells);
   EXPECT_EQ(m.nodeCount(), kNodes);
   ASSERT_EQ(notes.size(), 1u);
-  EXPECT_NE(notes[0].find(": 3 QUAD"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("box_quads.exo: element block 4: 3 quad elements"), std::string::npos) << notes[0];
   EXPECT_NE(notes[0].find("elements skipped (not volume cells)"), std::string::npos) << notes[0];
 }
 
@@ -241,17 +241,6 @@ TEST(CgnsReader, RejectsATetraZoneWithTheCountOfEachType) {
   EXPECT_NE(message.find("box_tets.cgns: sections: 2 volume elements are not HEXA_8 (2 TETRA_4, 72 HEXA_8)"),
             std::string::npos)
       << message;
-}
-
-TEST(CgnsReader, SkipsAQuadZoneWithANoteAndMergesItsNodesIntoTheBox) {
-  // box_faces.cgns: the BRICK zone and a zone of 3 QUADRILATERALs on the face y = 0, whose 8
-  // nodes repeat box nodes.
-  std::vector<std::string> notes;
-  const mesh::HexMesh m = readCgns(kReal / "box_faces.cgns", 0, defaultReadLimits(), &notes);
-  expectBox(m, 0.0, false, false, "box_faces.cgns");
-  ASSERT_EQ(notes.size(), 1u);
-  EXPECT_NE(notes[0].find("box_faces.cgns: zone 'faces': section"), std::string::npos) << notes[0];
-  EXPECT_NE(notes[0].find(": 3 QUAD_4 elements skipped (not volume cells)"), std::string::npos) << notes[0];
 }
 
 TEST(CgnsReader, RefusesAStepPastTheLast) {

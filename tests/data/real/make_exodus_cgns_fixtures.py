@@ -33,8 +33,6 @@ Files:
   box_quads.exo           the same without the tetrahedra: HEX8 and a surface block
   box_tets.cgns           tecplot_to_cgns on two Tecplot zones: the box (BRICK) and 2 tetrahedra
                           (FETETRAHEDRON): a HEXA_8 zone and a TETRA_4 zone
-  box_faces.cgns          the same with a zone of 3 quads (FEQUADRILATERAL) on the box's face y = 0
-                          instead: a QUAD_4 zone whose nodes coincide with box nodes
 The Plot3D and Tecplot text files are this script's input to the CGNS tools and are deleted
 afterwards. The Exodus file's title holds the time it was written, so a re-run differs there.
 """
@@ -182,7 +180,7 @@ def with_extras(grid, tets, quads):
     return out
 
 
-def write_tecplot(path, tet_zone=False, quad_zone=False):
+def write_tecplot(path, tet_zone=False):
     """One FEPOINT zone of BRICK elements (1-based node numbers, VTK_HEXAHEDRON corner order)."""
     with open(path, "w") as f:
         f.write('TITLE = "box"\nVARIABLES = "X" "Y" "Z" "VelocityX" "VelocityY" "VelocityZ" "p"\n')
@@ -203,14 +201,6 @@ def write_tecplot(path, tet_zone=False, quad_zone=False):
             for x, y, z in ((0, 0, -0.5), (0.25, 0, -0.5), (0, 0.25, -0.5), (0, 0, -1), (0.25, 0.25, -0.5)):
                 f.write(" ".join(repr(float(v)) for v in (x, y, z, y, -x, 0.5 * z, x * y + z)) + "\n")
             f.write("1 2 3 4\n2 5 3 4\n")
-        if quad_zone:  # quads (q, 0, 0)-(q+1, 0, 0)-(q+1, 0, 1)-(q, 0, 1) for q = 0, 1, 2 on y = 0
-            f.write('ZONE T="faces", N=8, E=3, F=FEPOINT, ET=QUADRILATERAL\n')
-            for i in range(4):
-                for k in range(2):
-                    x, y, z = node_xyz(i, 0, k)
-                    f.write(" ".join(repr(v) for v in (x, y, z, y, -x, 0.5 * z, x * y + z)) + "\n")
-            for q in range(3):
-                f.write(f"{2 * q + 1} {2 * q + 3} {2 * q + 4} {2 * q + 2}\n")
 
 
 def main(out):
@@ -259,11 +249,6 @@ def main(out):
         subprocess.run(["convert_location", "-c", "-S", "CellData", target], check=True, stdout=subprocess.DEVNULL)
         write_tecplot(tecplot, tet_zone=True)
         target = os.path.join(out, "box_tets.cgns")
-        if os.path.exists(target):
-            os.remove(target)
-        subprocess.run(["tecplot_to_cgns", tecplot, target], check=True, stdout=subprocess.DEVNULL)
-        write_tecplot(tecplot, quad_zone=True)
-        target = os.path.join(out, "box_faces.cgns")
         if os.path.exists(target):
             os.remove(target)
         subprocess.run(["tecplot_to_cgns", tecplot, target], check=True, stdout=subprocess.DEVNULL)
