@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,9 +14,29 @@
 #include "fuzz_outcome.h"
 #include "vrf/io/exodus_reader.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+namespace {
+
+void removeInput();
+
+/// One file per fuzzing process, removed when it exits (registered after the path is built, so
+/// the handler runs before the path's destructor).
+const std::filesystem::path& inputPath() {
   static const std::filesystem::path path =
       std::filesystem::temp_directory_path() / ("vrf_exodus_fuzz_" + std::to_string(::getpid()) + ".exo");
+  static const int registered = std::atexit(removeInput);
+  (void)registered;
+  return path;
+}
+
+void removeInput() {
+  std::error_code ignored;
+  std::filesystem::remove(inputPath(), ignored);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::filesystem::path& path = inputPath();
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
