@@ -5,6 +5,8 @@
 
 #include "vrf/core/error.h"
 #include "vrf/io/ensight_reader.h"
+#include "vrf/io/cgns_reader.h"
+#include "vrf/io/exodus_reader.h"
 #include "vrf/io/input_file.h"
 #include "vrf/io/mesh_counts.h"
 #include "vrf/io/read_limits.h"
@@ -48,7 +50,21 @@ std::string lowerExtension(const std::filesystem::path& path) {
 
 bool isPartitionedMeshPath(const std::filesystem::path& path) { return lowerExtension(path) == ".pvtu"; }
 
-mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string* format, const ReadLimits& limits) {
+bool isExodusPath(const std::filesystem::path& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".exo" || ext == ".e" || ext == ".ex2";
+}
+
+bool isCgnsPath(const std::filesystem::path& path) { return lowerExtension(path) == ".cgns"; }
+
+std::vector<double> meshTimeValues(const std::filesystem::path& path) {
+  if (isExodusPath(path)) return exodusTimeValues(path);
+  if (isCgnsPath(path)) return cgnsTimeValues(path);
+  return {};
+}
+
+mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string* format, const ReadLimits& limits,
+                                  std::size_t timeStep, std::vector<std::string>* notes) {
   const std::string ext = lowerExtension(path);
   if (ext == ".pvtu") {
     if (format) *format = "pvtu";
@@ -59,13 +75,22 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
     return readParallelVtkXmlStructured(path, limits);
   }
   if (ext == ".case") {
-    EnsightMesh ensight = readEnsight(path, 0, limits);
+    EnsightMesh ensight = readEnsight(path, timeStep, limits);
     if (format) *format = ensight.binary ? "ensight-gold-binary" : "ensight-gold-ascii";
+    if (notes) notes->insert(notes->end(), ensight.notes.begin(), ensight.notes.end());
     return std::move(ensight.mesh);
+  }
+  if (isExodusPath(path)) {
+    if (format) *format = "exodus";
+    return readExodus(path, timeStep, limits, notes);
+  }
+  if (isCgnsPath(path)) {
+    if (format) *format = "cgns";
+    return readCgns(path, timeStep, limits, notes);
   }
   if (ext != ".vtk" && ext != ".vtu" && !isXmlStructuredPath(path))
     throwInputError(path.string(), "", "unknown mesh format '" + ext +
-                                           "' (expected .vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti or .case)");
+                                           "' (expected .vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti, .case, .exo, .e, .ex2 or .cgns)");
   if (ext == ".vtk") checkLegacyHead(path, limits);
   const std::string bytes = readInputFile(path);
   if (ext == ".vtu") {
@@ -84,22 +109,16 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
 
 LoadedMesh readMesh(const std::filesystem::path& path, const ReadOptions& options) {
   LoadedMesh loaded;
-  // An EnSight case's notes (the boundary parts it skipped) go out with the warnings.
   std::vector<std::string> notes;
-  if (lowerExtension(path) == ".case") {
-    EnsightMesh ensight = readEnsight(path, 0, options.limits);
-    loaded.mesh = std::move(ensight.mesh);
-    loaded.format = ensight.binary ? "ensight-gold-binary" : "ensight-gold-ascii";
-    notes = std::move(ensight.notes);
-  } else {
-    loaded.mesh = readMeshUnvalidated(path, &loaded.format, options.limits);
-  }
+  loaded.mesh = readMeshUnvalidated(path, &loaded.format, options.limits, options.timeStep, &notes);
   loaded.validation = mesh::validateMesh(loaded.mesh);
   loaded.warnings = mesh::enforceValidation(loaded.validation, options.validation, path.string());
+  // The notes (what the reader skipped) go out with the warnings, so every command prints them.
   loaded.warnings.insert(loaded.warnings.begin(), notes.begin(), notes.end());
   for (const mesh::SkippedArray& skipped : loaded.mesh.skippedArrays)
     loaded.warnings.push_back(path.string() + ": note: skipped " + skipped.describe() +
                               " (vrf reads numeric arrays only)");
+  loaded.notes = std::move(notes);
   return loaded;
 }
 
