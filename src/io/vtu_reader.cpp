@@ -563,6 +563,9 @@ class VtuParser {
     builder.setPoints(readPoints(piece, pointCount));
     readCells(piece, pointCount, cellCount, builder);
     readFields(piece.child("PointData"), {pointCount, "NumberOfPoints"}, true, builder);
+    // VTK names the array of VTK_LAGRANGE_HEXAHEDRON orders in this attribute.
+    if (const pugi::xml_attribute degrees = piece.child("CellData").attribute("HigherOrderDegrees"))
+      builder.setHigherOrderDegreesArray(degrees.value());
     readFields(piece.child("CellData"), {cellCount, "NumberOfCells"}, false, builder);
     return builder.finish();
   }

@@ -40,6 +40,11 @@ void MeshBuilder::addCell(std::uint64_t cellIndex, int vtkType, std::span<const 
     if (id < 0 || id >= nodeCount)
       throwInputError(source_, place(),
                       "node id " + std::to_string(id) + " out of range [0, " + std::to_string(nodeCount) + ")");
+  if (isHigherOrderHex(vtkType)) {
+    higherOrder_.cells.push_back({cellIndex, vtkType, mesh_.cells.size(), higherOrder_.nodes.size(), nodeIds.size()});
+    for (std::int64_t id : nodeIds) higherOrder_.nodes.push_back(static_cast<NodeId>(id));
+    return;
+  }
   if (!isHex && !isVoxel) {
     ++unsupported_[vtkType];
     return;
@@ -65,8 +70,10 @@ HexMesh MeshBuilder::finish() {
     throwInputError(source_, "cells",
                     std::to_string(total) + " of " + std::to_string(cellsSeen_) +
                         " cells are not hexahedra (" + counts + ", " +
-                        std::to_string(mesh_.cells.size()) +
-                        " VTK_HEXAHEDRON/VTK_VOXEL); vrf renders hexahedral meshes only");
+                        std::to_string(mesh_.cells.size()) + " VTK_HEXAHEDRON/VTK_VOXEL" +
+                        (higherOrder_.empty() ? std::string()
+                                              : ", " + std::to_string(higherOrder_.cells.size()) + " higher-order hexahedra") +
+                        "); vrf renders hexahedral meshes only");
   }
   for (const DataArray& a : mesh_.pointData.arrays())
     if (a.components <= 0 || a.values.size() != mesh_.points.size() * static_cast<std::size_t>(a.components))
@@ -74,14 +81,15 @@ HexMesh MeshBuilder::finish() {
                       "has " + std::to_string(a.tuples()) + " tuples for " +
                           std::to_string(mesh_.points.size()) + " points");
   for (const DataArray& a : mesh_.cellData.arrays())
-    if (a.components <= 0 || a.values.size() != mesh_.cells.size() * static_cast<std::size_t>(a.components))
+    if (a.components <= 0 || a.values.size() != cellsSeen_ * static_cast<std::size_t>(a.components))
       throwInputError(source_, "cell array '" + a.name + "'",
-                      "has " + std::to_string(a.tuples()) + " tuples for " +
-                          std::to_string(mesh_.cells.size()) + " cells");
+                      "has " + std::to_string(a.tuples()) + " tuples for " + std::to_string(cellsSeen_) + " cells");
   if (!mesh_.globalNodeIds.empty() && mesh_.globalNodeIds.size() != mesh_.points.size())
     throwInputError(source_, "GlobalNodeIds",
                     "has " + std::to_string(mesh_.globalNodeIds.size()) + " values for " +
                         std::to_string(mesh_.points.size()) + " points");
+  // Every array is known to be whole: the subdivision may read and extend them.
+  subdivideHigherOrderHexes(mesh_, higherOrder_, cellsSeen_, source_);
   return std::move(mesh_);
 }
 

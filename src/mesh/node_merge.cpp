@@ -63,6 +63,7 @@ HexMesh mergeBy(std::vector<HexMesh>& pieces, const std::string& source, bool ke
     totalNodes += piece.nodeCount();
     totalCells += piece.cellCount();
     merged.voxelsConverted += piece.voxelsConverted;
+    merged.subdivided += piece.subdivided;
   }
   if (totalCells > kMaxCells)
     throwInputError(source, "",

@@ -30,6 +30,7 @@ std::string vtkCellTypeName(int code) {
     case 27: return "VTK_QUADRATIC_PYRAMID";
     case 29: return "VTK_TRIQUADRATIC_HEXAHEDRON";
     case 42: return "VTK_POLYHEDRON";
+    case 72: return "VTK_LAGRANGE_HEXAHEDRON";
     default: return "VTK cell type " + std::to_string(code);
   }
 }

@@ -39,6 +39,24 @@ inline constexpr std::array<std::array<int, 3>, 8> kHexCorner{{
 /// VTK_VOXEL node i goes to VTK_HEXAHEDRON position kVoxelToHex[i] (voxels order x fastest).
 inline constexpr std::array<int, 8> kVoxelToHex{0, 1, 3, 2, 4, 5, 7, 6};
 
+/// Higher-order hexahedra a file held, by VTK type, and the linear hexahedra they became on load
+/// (mesh/higher_order_hex.h).
+struct SubdivisionCounts {
+  std::uint64_t quadratic = 0;     ///< VTK_QUADRATIC_HEXAHEDRON (25) cells.
+  std::uint64_t triquadratic = 0;  ///< VTK_TRIQUADRATIC_HEXAHEDRON (29) cells.
+  std::uint64_t lagrange = 0;      ///< VTK_LAGRANGE_HEXAHEDRON (72) cells.
+  std::uint64_t childCells = 0;    ///< Linear hexahedra they were subdivided into.
+
+  std::uint64_t sourceCells() const { return quadratic + triquadratic + lagrange; }
+  SubdivisionCounts& operator+=(const SubdivisionCounts& other) {
+    quadratic += other.quadratic;
+    triquadratic += other.triquadratic;
+    lagrange += other.lagrange;
+    childCells += other.childCells;
+    return *this;
+  }
+};
+
 /// An unstructured mesh of hexahedra with named point and cell arrays. Immutable once the
 /// pipeline starts; readers and generators fill it.
 struct HexMesh {
@@ -50,6 +68,8 @@ struct HexMesh {
   std::vector<std::int64_t> globalNodeIds;
   /// How many of the cells were VTK_VOXEL in the file (reordered to hexahedra on load).
   std::uint64_t voxelsConverted = 0;
+  /// The higher-order cells of the file, subdivided into linear hexahedra on load.
+  SubdivisionCounts subdivided;
 
   std::size_t nodeCount() const { return points.size(); }
   std::size_t cellCount() const { return cells.size(); }

@@ -1,7 +1,8 @@
 #pragma once
 /// \file Turns the cells a reader finds (VTK type code + node ids) into a HexMesh: checks node
-/// counts and index ranges, reorders VTK_VOXEL to VTK_HEXAHEDRON, and rejects meshes with other
-/// cell types with an error that gives the count per type.
+/// counts and index ranges, reorders VTK_VOXEL to VTK_HEXAHEDRON, subdivides higher-order
+/// hexahedra into linear ones (mesh/higher_order_hex.h), and rejects meshes with other cell types
+/// with an error that gives the count per type.
 
 #include <cstdint>
 #include <map>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "vrf/mesh/hex_mesh.h"
+#include "vrf/mesh/higher_order_hex.h"
 
 namespace vrf::mesh {
 
@@ -23,7 +25,8 @@ class MeshBuilder {
   void reserveCells(std::uint64_t cells);
 
   /// Adds cell number `cellIndex` of the file (used in messages) with VTK type `vtkType`.
-  /// Hexahedra and voxels are stored; other types are counted and reported by finish().
+  /// Hexahedra and voxels are stored, higher-order hexahedra kept for finish() to subdivide;
+  /// other types are counted and reported by finish().
   /// Throws InputError for a wrong node count or an out-of-range node id.
   void addCell(std::uint64_t cellIndex, int vtkType, std::span<const std::int64_t> nodeIds);
 
@@ -35,6 +38,9 @@ class MeshBuilder {
   FieldSet& pointData() { return mesh_.pointData; }
   FieldSet& cellData() { return mesh_.cellData; }
   std::vector<std::int64_t>& globalNodeIds() { return mesh_.globalNodeIds; }
+  /// Names the cell array that holds VTK_LAGRANGE_HEXAHEDRON orders (a .vtu's CellData
+  /// HigherOrderDegrees attribute); "HigherOrderDegrees" unless a reader says otherwise.
+  void setHigherOrderDegreesArray(std::string name) { higherOrder_.degreesArray = std::move(name); }
 
   /// Returns the mesh; throws InputError listing the count per cell type if any cell was
   /// not a hexahedron or voxel, or if an array's tuple count does not match.
@@ -45,6 +51,7 @@ class MeshBuilder {
   HexMesh mesh_;
   std::uint64_t cellsSeen_ = 0;
   std::map<int, std::uint64_t> unsupported_;  ///< VTK type -> count.
+  HigherOrderCells higherOrder_;              ///< Subdivided by finish(), once point data is known.
 };
 
 }  // namespace vrf::mesh

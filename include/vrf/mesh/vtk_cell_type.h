@@ -28,6 +28,7 @@ enum class VtkCellType : std::uint8_t {
   QuadraticHexahedron = 25,
   TriquadraticHexahedron = 29,
   Polyhedron = 42,
+  LagrangeHexahedron = 72,
 };
 
 /// "VTK_HEXAHEDRON", "VTK_TETRA", ..., or "VTK cell type <code>" for codes without a name here.
