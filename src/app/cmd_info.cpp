@@ -100,10 +100,14 @@ nlohmann::json describeArrays(const mesh::FieldSet& set) {
 nlohmann::json describe(const io::LoadedMesh& loaded, const std::string& file) {
   const mesh::HexMesh& m = loaded.mesh;
   const Bounds3f box = m.bounds();
-  const auto hexes = static_cast<std::uint64_t>(m.cellCount()) - m.voxelsConverted;
+  const auto hexes = static_cast<std::uint64_t>(m.cellCount()) - m.voxelsConverted - m.subdivided.childCells;
   nlohmann::json cellTypes = nlohmann::json::object();
   if (hexes > 0) cellTypes["VTK_HEXAHEDRON"] = hexes;
   if (m.voxelsConverted > 0) cellTypes["VTK_VOXEL"] = m.voxelsConverted;
+  // Higher-order cells as the file held them; `cells` counts the linear hexahedra they became.
+  if (m.subdivided.quadratic > 0) cellTypes["VTK_QUADRATIC_HEXAHEDRON"] = m.subdivided.quadratic;
+  if (m.subdivided.triquadratic > 0) cellTypes["VTK_TRIQUADRATIC_HEXAHEDRON"] = m.subdivided.triquadratic;
+  if (m.subdivided.lagrange > 0) cellTypes["VTK_LAGRANGE_HEXAHEDRON"] = m.subdivided.lagrange;
   const mesh::ValidationReport& v = loaded.validation;
   nlohmann::json validation{{"clean", v.clean()},
                             {"inverted_cells", v.invertedCells},
@@ -121,6 +125,7 @@ nlohmann::json describe(const io::LoadedMesh& loaded, const std::string& file) {
           {"nodes", m.nodeCount()},
           {"cells", m.cellCount()},
           {"cell_types", cellTypes},
+          {"subdivided_cells", m.subdivided.childCells},
           {"bounds", box.empty() ? nlohmann::json(nullptr)
                                  : nlohmann::json{{"min", {box.lower.x(), box.lower.y(), box.lower.z()}},
                                                   {"max", {box.upper.x(), box.upper.y(), box.upper.z()}}}},
@@ -161,6 +166,8 @@ void printText(const nlohmann::json& info) {
   std::cout << info["file"].get<std::string>() << " (" << info["format"].get<std::string>() << ")\n";
   std::cout << "  nodes: " << info["nodes"] << "\n  cells: " << info["cells"];
   for (const auto& [type, count] : info["cell_types"].items()) std::cout << "  " << type << ": " << count;
+  if (info["subdivided_cells"] > 0)
+    std::cout << "  (higher-order cells subdivided into " << info["subdivided_cells"] << " linear hexahedra)";
   std::cout << "\n";
   if (!info["bounds"].is_null()) {
     const auto& b = info["bounds"];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <tuple>
 #include <utility>
@@ -29,6 +30,13 @@ std::size_t latticeIndex(int i, int j, int k, const std::array<int, 3>& order) {
              (static_cast<std::size_t>(j) + static_cast<std::size_t>(order[1] + 1) * static_cast<std::size_t>(k));
 }
 
+/// A float as the file would show it ("3", "2.5", "1e+30").
+std::string formatValue(float value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", static_cast<double>(value));
+  return text;
+}
+
 /// The orders of cell `cell`, or an InputError naming what is wrong with it.
 std::array<int, 3> cellOrder(const HigherOrderCell& cell, const DataArray* degrees, const std::string& source) {
   const std::string place = "cell " + std::to_string(cell.fileIndex);
@@ -47,7 +55,7 @@ std::array<int, 3> cellOrder(const HigherOrderCell& cell, const DataArray* degre
       // Any order beyond the node count is impossible; the bound also keeps the products small.
       if (!(value >= 1.0f) || value > static_cast<float>(cell.nodeCount) || value != std::floor(value))
         throwInputError(source, place,
-                        type + " order " + std::to_string(value) + " (axis " + std::to_string(axis) + " of cell array '" +
+                        type + " order " + formatValue(value) + " (axis " + std::to_string(axis) + " of cell array '" +
                             degrees->name + "') is not an integer of at least 1 that its " +
                             std::to_string(cell.nodeCount) + " nodes allow");
       order[static_cast<std::size_t>(axis)] = static_cast<int>(value);
