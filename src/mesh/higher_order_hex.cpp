@@ -52,18 +52,25 @@ std::array<int, 3> cellOrder(const HigherOrderCell& cell, const DataArray* degre
     std::array<int, 3> order{};
     for (int axis = 0; axis < 3; ++axis) {
       const float value = degrees->at(static_cast<std::size_t>(cell.fileIndex), axis);
-      // Any order beyond the node count is impossible; the bound also keeps the products small.
-      if (!(value >= 1.0f) || value > static_cast<float>(cell.nodeCount) || value != std::floor(value))
+      // An order beyond the node count is impossible; capping it also keeps it an exact int.
+      const auto largest = static_cast<float>(std::min<std::size_t>(cell.nodeCount, std::size_t{1} << 24));
+      if (!(value >= 1.0f) || value > largest || value != std::floor(value))
         throwInputError(source, place,
                         type + " order " + formatValue(value) + " (axis " + std::to_string(axis) + " of cell array '" +
                             degrees->name + "') is not an integer of at least 1 that its " +
                             std::to_string(cell.nodeCount) + " nodes allow");
       order[static_cast<std::size_t>(axis)] = static_cast<int>(value);
     }
-    if (latticeSize(order) != cell.nodeCount)
+    // Each order is at most the node count, so the first product fits; past the node count the
+    // second need not be formed.
+    const std::uint64_t plane = static_cast<std::uint64_t>(order[0] + 1) * static_cast<std::uint64_t>(order[1] + 1);
+    if (plane > cell.nodeCount || plane * static_cast<std::uint64_t>(order[2] + 1) != cell.nodeCount)
       throwInputError(source, place,
                       type + " of orders " + std::to_string(order[0]) + " x " + std::to_string(order[1]) + " x " +
-                          std::to_string(order[2]) + " needs " + std::to_string(latticeSize(order)) + " nodes, got " +
+                          std::to_string(order[2]) + " needs " +
+                          (plane > cell.nodeCount ? "more than " + std::to_string(cell.nodeCount)
+                                                  : std::to_string(plane * static_cast<std::uint64_t>(order[2] + 1))) +
+                          " nodes, got " +
                           std::to_string(cell.nodeCount));
     return order;
   }

@@ -36,7 +36,9 @@ Map curved(double x0) {
   return [x0](double r, double s, double t) { return Vec3d(x0 + r + 0.15 * s * t, s + 0.1 * r * r, t + 0.1 * r * s); };
 }
 Map sheared(double x0) {
-  return [x0](double r, double s, double t) { return Vec3d(x0 + r + 0.2 * s, 0.5 * s + 0.1 * t, 0.75 * t + 0.1 * r); };
+  return [x0](double r, double s, double t) {
+    return Vec3d(x0 + r + 0.2 * s, 0.5 * s + 0.1 * t, 0.75 * t + 0.1 * (x0 + r));
+  };
 }
 Vec3d velocity(const Vec3d& x) { return {x.x() * x.y(), x.y() * x.y() - x.z(), x.x() + x.z() * x.z()}; }
 
@@ -91,14 +93,18 @@ void expectMixed(const fs::path& file, double tolerance) {
     expectNear(uAt(n), velocity(m.points[n].cast<double>()), 10 * tolerance, name + " velocity at node " + std::to_string(n));
   const Map map = curved(0);
   const auto uOf = [&](double r, double s, double t) { return velocity(map(r, s, t)); };
-  // Face r = 0 (lattice x = 0): its centre is corner 7 of child 0 (lattice (0, 1, 1)).
-  const Vec3d faceCentre = 0.5 * (uOf(0, 0.5, 0) + uOf(0, 1, 0.5) + uOf(0, 0.5, 1) + uOf(0, 0, 0.5)) -
-                           0.25 * (uOf(0, 0, 0) + uOf(0, 1, 0) + uOf(0, 1, 1) + uOf(0, 0, 1));
-  const mesh::NodeId face = m.cells[0][7];
+  // Face t = 0 (lattice k = 0): its centre, lattice (1, 1, 0), is corner 2 of child (0, 0, 0).
+  Vec3d faceCentre = Vec3d::Zero();
+  for (int j = 0; j <= 2; ++j)
+    for (int i = 0; i <= 2; ++i)
+      if (i != 1 || j != 1) faceCentre += (i != 1 && j != 1 ? -0.25 : 0.5) * uOf(i / 2.0, j / 2.0, 0);
+  const mesh::NodeId face = m.cells[0][2];
   EXPECT_GE(face, 119u);
-  expectNear(uAt(face), faceCentre, 10 * tolerance, name + " velocity at the r = 0 face centre");
-  // The polynomial itself differs there (the cell's field is not that of the flow).
-  EXPECT_GT((velocity(map(0, 0.5, 0.5)) - faceCentre).norm(), 1e-3);
+  expectNear(m.points[face], map(0.5, 0.5, 0), tolerance, name + " the t = 0 face centre");
+  expectNear(uAt(face), faceCentre, 10 * tolerance, name + " velocity at the t = 0 face centre");
+  // There the flow's own value differs by 6.25e-4 (x + z^2 holds r^2 s^2, beyond the serendipity
+  // space): the check above tells the serendipity value from the flow's.
+  EXPECT_NEAR((velocity(map(0.5, 0.5, 0)) - faceCentre).norm(), 6.25e-4, 1e-9);
   Vec3d body = Vec3d::Zero();
   for (int k = 0; k <= 2; ++k)
     for (int j = 0; j <= 2; ++j)
@@ -196,11 +202,9 @@ TEST(HigherOrderReader, MalformedHigherOrderCellsAreRefused) {
 /// Renders `mesh` with a small automatic-camera scene and returns the image.
 image::Image render(const fs::path& mesh, const fs::path& dir, const std::string& name) {
   const fs::path out = dir / (name + ".exr");
-  render::SceneDesc scene = render::parseScene("{}", "scene.json",
+  render::SceneDesc scene = render::parseScene("{\"input\": {\"file\": \"" + mesh.string() + "\"}}", "scene.json",
                                                {"output=\"" + out.string() + "\"", "image.png=false",
                                                 "image.width=64", "image.height=48"});
-  scene.input = render::InputDesc{};
-  scene.input.file = mesh.string();
   render::RenderJobOptions options;
   options.quiet = true;
   render::runRenderJob(scene, options);

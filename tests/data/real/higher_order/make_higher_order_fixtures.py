@@ -111,7 +111,7 @@ def write_vtk(ug, name):
 # face r = 1 of the first, r = 0 of the second. On an affine cell the 20-node serendipity space
 # holds every quadratic polynomial, so the created face and body centres carry the exact velocity.
 def sheared(x0):
-    return lambda r, s, t: (x0 + r + 0.2 * s, 0.5 * s + 0.1 * t, 0.75 * t + 0.1 * r)
+    return lambda r, s, t: (x0 + r + 0.2 * s, 0.5 * s + 0.1 * t, 0.75 * t + 0.1 * (x0 + r))
 
 
 g = Grid()
