@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <tuple>
 #include <utility>
@@ -61,16 +62,15 @@ std::array<int, 3> cellOrder(const HigherOrderCell& cell, const DataArray* degre
                             std::to_string(cell.nodeCount) + " nodes allow");
       order[static_cast<std::size_t>(axis)] = static_cast<int>(value);
     }
-    // Each order is at most the node count, so the first product fits; past the node count the
-    // second need not be formed.
+    // Each order is at most 2^24: the first product fits 64 bits, the second when checked.
     const std::uint64_t plane = static_cast<std::uint64_t>(order[0] + 1) * static_cast<std::uint64_t>(order[1] + 1);
-    if (plane > cell.nodeCount || plane * static_cast<std::uint64_t>(order[2] + 1) != cell.nodeCount)
+    const auto last = static_cast<std::uint64_t>(order[2] + 1);
+    const bool fits = plane <= std::numeric_limits<std::uint64_t>::max() / last;
+    if (!fits || plane * last != cell.nodeCount)
       throwInputError(source, place,
                       type + " of orders " + std::to_string(order[0]) + " x " + std::to_string(order[1]) + " x " +
                           std::to_string(order[2]) + " needs " +
-                          (plane > cell.nodeCount ? "more than " + std::to_string(cell.nodeCount)
-                                                  : std::to_string(plane * static_cast<std::uint64_t>(order[2] + 1))) +
-                          " nodes, got " +
+                          (fits ? std::to_string(plane * last) : std::string("more than 2^64")) + " nodes, got " +
                           std::to_string(cell.nodeCount));
     return order;
   }
