@@ -71,6 +71,9 @@ class VtuParser : private xml::VtkXmlFile {
     readCells(piece, pointCount, cellCount, builder);
     readFields(piece.child("PointData"), {pointCount, "NumberOfPoints"}, true, builder.pointData(),
                &builder.globalNodeIds());
+    // VTK names the array of VTK_LAGRANGE_HEXAHEDRON orders in this attribute.
+    if (const pugi::xml_attribute degrees = piece.child("CellData").attribute("HigherOrderDegrees"))
+      builder.setHigherOrderDegreesArray(degrees.value());
     readFields(piece.child("CellData"), {cellCount, "NumberOfCells"}, false, builder.cellData(), nullptr);
     mesh::HexMesh mesh = builder.finish();
     mesh.skippedArrays = takeSkippedArrays();
