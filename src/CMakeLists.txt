@@ -1,5 +1,5 @@
 # One static library per module, linked in a one-way order:
-#   core <- mesh <- io <- gen
+#   core <- mesh <- io <- gen;  json <- io   (.series time series are JSON)
 #   core <- image                      (OpenEXR, libpng, libtiff live here only)
 #   mesh <- field <- orientation       (GSL lives in orientation only)
 #   mesh <- accel                      (Embree lives here only)
@@ -32,7 +32,8 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/core/version.h.in
 vrf_add_module(core DEPS Eigen3::Eigen PRIVATE_DEPS TBB::tbb)
 target_include_directories(vrf_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 vrf_add_module(mesh DEPS vrf::core)
-vrf_add_module(io DEPS vrf::mesh PRIVATE_DEPS pugixml::pugixml ZLIB::ZLIB)
+# io reads .series time series (JSON) with the strict parser of json, which needs only core.
+vrf_add_module(io DEPS vrf::mesh PRIVATE_DEPS vrf::json pugixml::pugixml ZLIB::ZLIB)
 vrf_add_module(gen DEPS vrf::io)
 vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG TIFF::TIFF)
 vrf_add_module(field DEPS vrf::mesh)

@@ -31,6 +31,7 @@ struct RenderOptions {
   bool defaultScene = false;
   std::string invalid = "error";
   std::string timings;
+  std::string frames;
 };
 
 /// `path` as a JSON string for a scene override. Linux names are bytes, but a scene is JSON,
@@ -65,6 +66,7 @@ void runRender(const RenderOptions& o) {
     overrides.push_back("input=" + jsonPath(std::filesystem::absolute(o.input).string(), "--input"));
   if (!o.output.empty()) overrides.push_back("output=" + jsonPath(o.output, "-o"));
   if (o.threads >= 0) overrides.push_back("threads=" + std::to_string(o.threads));
+  if (!o.frames.empty()) overrides.push_back("frames.select=" + jsonPath(o.frames, "--frames"));
   overrides.insert(overrides.end(), o.sets.begin(), o.sets.end());
   const render::SceneDesc scene = render::parseScene(text, source, overrides);
   render::RenderJobOptions job;
@@ -109,7 +111,12 @@ void registerRenderCommand(CLI::App& app) {
   auto options = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a scene to OpenEXR (+ PNG preview)");
   cmd->add_option("scene", options->scene, "Scene file (JSON; schema in docs/scene.md)");
-  cmd->add_option("--input", options->input, "Mesh file (.vtk/.vtu/.pvtu); replaces the scene's input");
+  cmd->add_option("--input", options->input,
+                  "Mesh file (.vtk/.vtu/.pvtu/.vtm) or time series (.pvd, .vtk.series, .vtu.series, .vtm.series); "
+                  "replaces the scene's input");
+  cmd->add_option("--frames", options->frames,
+                  "Render only frames A:B[:S] of the sequence (Python slice: B exclusive, negative from the end; "
+                  "A alone is one frame); sets frames.select");
   cmd->add_option("--set", options->sets, "Override a scene key: key=value (repeatable), e.g. --set model=eigen")
       ->allow_extra_args(false);
   cmd->add_option("-o,--output", options->output, "Output EXR path (PNG preview beside it)");

@@ -10,6 +10,8 @@
 #include "vrf/mesh/hex_mesh.h"
 #include "vrf/io/pvtu_reader.h"
 #include "vrf/io/vtk_legacy_reader.h"
+#include "vrf/io/time_series.h"
+#include "vrf/io/vtm_reader.h"
 #include "vrf/io/vtu_reader.h"
 
 namespace vrf::io {
@@ -52,8 +54,14 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
     if (format) *format = "pvtu";
     return readPvtu(path, limits);
   }
+  if (ext == ".vtm") {
+    if (format) *format = "vtm";
+    return readVtm(path, limits);
+  }
+  if (isTimeSeriesPath(path))
+    throwInputError(path.string(), "", "a time series, not one mesh: `vrf render` renders it frame by frame");
   if (ext != ".vtk" && ext != ".vtu")
-    throwInputError(path.string(), "", "unknown mesh format '" + ext + "' (expected .vtk, .vtu or .pvtu)");
+    throwInputError(path.string(), "", "unknown mesh format '" + ext + "' (expected .vtk, .vtu, .pvtu or .vtm)");
   if (ext == ".vtk") checkLegacyHead(path, limits);
   const std::string bytes = readInputFile(path);
   if (ext == ".vtu") {
@@ -68,9 +76,16 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
 
 LoadedMesh readMesh(const std::filesystem::path& path, const ReadOptions& options) {
   LoadedMesh loaded;
-  loaded.mesh = readMeshUnvalidated(path, &loaded.format, options.limits);
+  std::vector<std::string> notes;  // a .vtm's skipped boundary blocks
+  if (lowerExtension(path) == ".vtm") {
+    loaded.mesh = readVtm(path, options.limits, &notes);
+    loaded.format = "vtm";
+  } else {
+    loaded.mesh = readMeshUnvalidated(path, &loaded.format, options.limits);
+  }
   loaded.validation = mesh::validateMesh(loaded.mesh);
   loaded.warnings = mesh::enforceValidation(loaded.validation, options.validation, path.string());
+  loaded.warnings.insert(loaded.warnings.begin(), notes.begin(), notes.end());
   return loaded;
 }
 

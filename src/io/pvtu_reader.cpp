@@ -8,6 +8,7 @@
 
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
+#include "vrf/io/listed_file.h"
 #include "vrf/io/vtu_reader.h"
 #include "vrf/mesh/node_merge.h"
 
@@ -47,17 +48,12 @@ std::vector<std::filesystem::path> parsePvtuPieceList(std::string_view bytes, co
     const std::string_view name = piece.attribute("Source").value();
     const std::string place = "Piece " + std::to_string(pieces.size()) + " (" + lineAt(bytes, piece.offset_debug()) + ")";
     if (name.empty()) throwInputError(source, place, "missing Source");
-    const std::filesystem::path piecePath = std::filesystem::path(name).lexically_normal();
-    // A relative path whose normal form starts with ".." climbs out of the .pvtu's folder.
-    const bool outside = piecePath.is_absolute() || piecePath.has_root_name() ||
-                         (!piecePath.empty() && *piecePath.begin() == "..");
+    const auto [resolved, outside] = resolveListedFile(path, name);
     if (outside && !allowOutsidePieces)
       throwInputError(source, place,
                       "Source \"" + std::string(name) +
                           "\" leaves the folder of the .pvtu; pieces must lie in it or below it "
                           "(--allow-outside-pieces follows such paths)");
-    const std::filesystem::path resolved =
-        (piecePath.is_absolute() ? piecePath : path.parent_path() / piecePath).lexically_normal();
     const auto [earlier, inserted] = seen.emplace(resolved.string(), pieces.size());
     if (!inserted)
       throwInputError(source, place,

@@ -40,14 +40,25 @@ mesh::HexMesh loadInput(const SceneDesc& scene, const RenderJobOptions& options,
   return std::move(loaded.mesh);
 }
 
-/// Replaces the point data of `mesh` by that of timestep file `path`, which must hold the same mesh.
-void loadTimestep(mesh::HexMesh& mesh, const fs::path& path, const RenderJobOptions& options) {
+/// Loads timestep file `path` into `mesh`: only its point and cell data when `mesh` already holds
+/// the same geometry (returns false), else the whole mesh (returns true). A new geometry after
+/// the first is an error unless the options let timesteps change the mesh (a time series).
+bool loadTimestep(mesh::HexMesh& mesh, bool first, const fs::path& path, const RenderJobOptions& options) {
   io::LoadedMesh next = io::readMesh(path, {options.validation});
-  if (next.mesh.nodeCount() != mesh.nodeCount() || next.mesh.cellCount() != mesh.cellCount() ||
-      next.mesh.cells != mesh.cells || next.mesh.points != mesh.points)
+  printWarnings(next.warnings, options);
+  const bool sameGeometry = !first && next.mesh.nodeCount() == mesh.nodeCount() &&
+                            next.mesh.cellCount() == mesh.cellCount() && next.mesh.cells == mesh.cells &&
+                            next.mesh.points == mesh.points;
+  if (sameGeometry) {
+    mesh.pointData = std::move(next.mesh.pointData);
+    mesh.cellData = std::move(next.mesh.cellData);
+    return false;
+  }
+  if (!first && !options.timestepsMayChangeMesh)
     throwInputError(path.string(), "mesh", "differs from the first timestep's mesh (a sequence must share one mesh)");
-  mesh.pointData = std::move(next.mesh.pointData);
-  mesh.cellData = std::move(next.mesh.cellData);
+  if (next.mesh.cells.empty()) throwInputError(path.string(), "cells", "the mesh has no cells to render");
+  mesh = std::move(next.mesh);
+  return true;
 }
 
 /// One process: the whole mesh, every sample, nothing to composite.
@@ -59,13 +70,16 @@ class SerialFrameSource final : public FrameSource {
     if (timestep < 0) {
       mesh_ = loadInput(scene_, options_, source_);
       if (mesh_.cells.empty()) throwInputError(source_, "cells", "the mesh has no cells to render");
+      loaded_ = true;
       return true;
     }
     const fs::path path =
         resolveInputPath(options_.sceneDirectory, scene_.input.timesteps[static_cast<std::size_t>(timestep)]);
-    loadTimestep(mesh_, path, options_);
+    // A frame selection may start past the input file: then this timestep is the first mesh.
+    const bool changed = loadTimestep(mesh_, !loaded_, path, options_);
+    loaded_ = true;
     source_ = path.string();
-    return false;
+    return changed;
   }
   std::size_t globalCells() const override { return mesh_.cellCount(); }
   const DistributedFieldContext* fieldContext() const override { return nullptr; }
@@ -82,6 +96,7 @@ class SerialFrameSource final : public FrameSource {
  private:
   const SceneDesc& scene_;
   const RenderJobOptions& options_;
+  bool loaded_ = false;  ///< Whether mesh_ holds a mesh yet.
 };
 
 /// The rank image's colour over the background, once, after compositing.
@@ -119,7 +134,7 @@ class DistributedFrameSource final : public FrameSource {
     // a rank whose cells differ sees a different mesh, and the first such rank reports it.
     const bool geometryChanged = !domain_ || domain.mesh.cells != mesh_.cells || domain.mesh.points != mesh_.points;
     std::exception_ptr failure;
-    if (domain_ && geometryChanged) {
+    if (domain_ && geometryChanged && !options_.timestepsMayChangeMesh) {
       try {
         throwInputError(domain.source, "mesh", "differs from the first timestep's mesh (a sequence must share one mesh)");
       } catch (...) {

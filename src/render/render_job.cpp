@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -25,7 +26,9 @@
 #include "vrf/io/mesh_counts.h"
 #include "vrf/io/mesh_files.h"
 #include "vrf/parallel/compositing.h"
+#include "vrf/render/frame_selection.h"
 #include "vrf/render/scene_input.h"
+#include "vrf/render/series_input.h"
 #include "vrf/render/work_budget.h"
 
 namespace vrf::render {
@@ -94,10 +97,19 @@ std::string sceneDigest(std::string_view text) {
   return std::string("fnv1a64:") + hex;
 }
 
-image::ExrAttributes frameAttributes(const SceneDesc& scene, const CameraDesc& camera) {
+/// The shortest decimal text that reads back as `value` exactly.
+std::string roundTripText(double value) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
+}
+
+/// `timeText`: the frame's time in a time series ("vrf/time"); empty for other frames.
+image::ExrAttributes frameAttributes(const SceneDesc& scene, const CameraDesc& camera, const std::string& timeText) {
   image::ExrAttributes attributes{{"vrf/version", VRF_VERSION_STRING},
                                   {"vrf/scene_digest", sceneDigest(scene.sourceText)},
                                   {"vrf/camera", cameraJson(camera)}};
+  if (!timeText.empty()) attributes["vrf/time"] = timeText;
   if (scene.sourceText.size() <= kSceneHeaderBytes) {
     attributes["vrf/scene"] = scene.sourceText;
   } else {
@@ -123,7 +135,8 @@ struct RunOutputs {
 /// The pre-flight: registers every input of the run (scene, mesh, .pvtu pieces, timesteps) and
 /// every output (each frame's EXR and PNG, the timings), refusing a bad output path now rather
 /// than after the render, and checks that every timestep file can be read.
-void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOptions& options, int frameCount) {
+void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOptions& options, int frameCount,
+                 const std::vector<int>& frames) {
   OutputPlan& plan = outputs.plan;
   for (const fs::path& input : options.inputPaths) plan.addInput(input);
   const auto addMesh = [&](const fs::path& path) {
@@ -150,6 +163,7 @@ void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOpt
                             firstFile->string() + " has " + std::to_string(*a) +
                             "; every timestep must have the first file's mesh");
     };
+    if (options.timestepsMayChangeMesh) return;  // a time series may change its mesh
     differ(firstCounts->nodes, counts.nodes, "nodes");
     differ(firstCounts->cells, counts.cells, "cells");
   };
@@ -172,7 +186,7 @@ void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOpt
     throwInputError(output.string(), "output",
                     "names a PNG, but a render writes an OpenEXR frame: give NAME.exr (the PNG preview is written "
                     "beside it as NAME.png)");
-  for (int frame = 0; frame < frameCount; ++frame) {
+  for (const int frame : frames) {
     const fs::path exr = framePath(output, frame, frameCount);
     outputs.exr.push_back(plan.addOutput(exr, "output"));
     if (scene.image.png) outputs.png.push_back(plan.addOutput(previewPath(exr), "PNG preview"));
@@ -181,13 +195,14 @@ void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOpt
 }
 
 /// Encodes frame `frame`'s EXR and PNG into their temporaries, then commits both together.
-void writeFrame(const image::Image& img, RunOutputs& outputs, int frame, const SceneDesc& scene,
-                const CameraDesc& camera) {
-  const auto index = static_cast<std::size_t>(frame);
+/// `slot` is the frame's place among the frames the run renders.
+void writeFrame(const image::Image& img, RunOutputs& outputs, std::size_t slot, const SceneDesc& scene,
+                const CameraDesc& camera, const std::string& timeText) {
+  const std::size_t index = slot;
   const std::size_t exr = outputs.exr[index];
   image::ExrOptions options;
   options.rgbaType = scene.image.half ? image::ExrPixelType::Half : image::ExrPixelType::Float;
-  options.attributes = frameAttributes(scene, camera);
+  options.attributes = frameAttributes(scene, camera, timeText);
   outputs.plan.open(exr).write(image::encodeExr(img, outputs.plan.outputPath(exr).string(), options));
   if (scene.image.png) {
     const std::size_t png = outputs.png[index];
@@ -280,9 +295,17 @@ void writeTimings(const RenderReport& report, int frames, OutputPlan& plan, std:
 
 }  // namespace
 
-RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& options, parallel::Communicator* comm) {
+RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& givenOptions, parallel::Communicator* comm) {
   const auto jobStart = Clock::now();
   RenderReport report;
+  // A time series input becomes a timestep sequence whose meshes may change (series_input.h).
+  SceneDesc scene = givenScene;
+  RenderJobOptions options = givenOptions;
+  const std::optional<SeriesInput> series = expandTimeSeries(scene, options.sceneDirectory);
+  if (series) {
+    options.inputPaths.push_back(series->collection);
+    options.timestepsMayChangeMesh = true;
+  }
   ThreadLimit limit(scene.threads);
   // Everything that differs between one process and one rank of many lives behind this.
   const std::unique_ptr<FrameSource> frameSource = makeFrameSource(scene, options, comm);
@@ -295,8 +318,14 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   const int orbitFrames = std::max(1, scene.frames.orbitFrames);
   const int timestepFrames = 1 + static_cast<int>(scene.input.timesteps.size());
   const int frameCount = std::max(orbitFrames, timestepFrames);
+  const std::vector<int> frames =
+      scene.frames.select.empty()
+          ? selectFrames(FrameSelection{}, frameCount, "scene", "frames.select")
+          : selectFrames(parseFrameSelection(scene.frames.select, "scene", "frames.select"), frameCount, "scene",
+                         "frames.select");
+  const int selectedCount = static_cast<int>(frames.size());
   RunOutputs outputs;
-  planOutputs(outputs, scene, options, frameCount);
+  planOutputs(outputs, scene, options, frameCount, frames);
   int framesWritten = 0;
 
   std::unique_ptr<accel::CellTraversal> traversal;
@@ -306,8 +335,9 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
 
   // A failure after the first frame keeps the frames already written (each is complete) and says so.
   try {
-  for (int frame = 0; frame < frameCount; ++frame) {
-    const bool newData = frame == 0 || timestepFrames > 1;
+  for (std::size_t slot = 0; slot < frames.size(); ++slot) {
+    const int frame = frames[slot];
+    const bool newData = slot == 0 || timestepFrames > 1;
     if (newData) {
       auto start = Clock::now();
       renderer.reset();
@@ -345,7 +375,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
     image::Image img;
     {
       ProgressLine progress(!options.quiet && writer,
-                            frameCount > 1 ? "frame " + std::to_string(frame + 1) + "/" + std::to_string(frameCount) : "render");
+                            selectedCount > 1 ? "frame " + std::to_string(slot + 1) + "/" + std::to_string(selectedCount) : "render");
       if (renderer) {
         img = renderer->render(camera, stats, [&](double f) { progress.update(f); });
       } else {
@@ -363,8 +393,9 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
 
     if (writer) {
       start = Clock::now();
-      writeFrame(img, outputs, frame, scene, cameraDesc);
-      report.exrFiles.push_back(outputs.plan.outputPath(outputs.exr[static_cast<std::size_t>(frame)]));
+      const std::string timeText = series ? roundTripText(series->times[static_cast<std::size_t>(frame)]) : std::string();
+      writeFrame(img, outputs, slot, scene, cameraDesc, timeText);
+      report.exrFiles.push_back(outputs.plan.outputPath(outputs.exr[slot]));
       ++framesWritten;
       report.times.write += secondsSince(start);
     }
@@ -372,7 +403,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   } catch (const InputError& error) {
     if (framesWritten == 0) throw;
     throw InputError(std::string(error.what()) + " (" + std::to_string(framesWritten) + " of " +
-                     std::to_string(frameCount) + " frames were written before the failure, up to " +
+                     std::to_string(selectedCount) + " frames were written before the failure, up to " +
                      report.exrFiles.back().string() + ")");
   }
   report.times.total = secondsSince(jobStart);
@@ -386,7 +417,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   report.compositeBytesSent[static_cast<std::size_t>(rank)] = frameSource->compositeBytesSent();
   frameSource->makeReportGlobal(report);
 
-  if (writer && outputs.timings) writeTimings(report, frameCount, outputs.plan, *outputs.timings);
+  if (writer && outputs.timings) writeTimings(report, selectedCount, outputs.plan, *outputs.timings);
   if (writer && !options.quiet) {
     const PhaseTimes& t = report.times;
     const std::string ranksText = frameSource->distributed() ? std::to_string(report.ranks) + " rank(s) x " : "";
@@ -395,7 +426,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
     std::fprintf(stderr,
                  "vrf: %zu cells, %d frame(s), %s%d thread(s): load %.3f s, pipeline %.3f s, BVH %.3f s, render %.3f s, "
                  "%swrite %.3f s; %.3g intervals/s/core, %.3g samples/s/core\n",
-                 report.cells, frameCount, ranksText.c_str(), report.threads, t.load, t.pipeline, t.bvh, t.render,
+                 report.cells, selectedCount, ranksText.c_str(), report.threads, t.load, t.pipeline, t.bvh, t.render,
                  compositeText, t.write,
                  perCoreRate(report.totals.traversal.intervals, report), perCoreRate(report.totals.samples, report));
   }

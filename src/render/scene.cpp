@@ -6,6 +6,7 @@
 #include "vrf/core/error.h"
 #include "vrf/json/object_reader.h"
 #include "vrf/json/strict_parser.h"
+#include "vrf/render/frame_selection.h"
 
 namespace vrf::render {
 namespace {
@@ -269,6 +270,10 @@ std::vector<SceneKey> makeSceneKeys() {
       {"frames.orbit", std::to_string(d.frames.orbitFrames),
        "render N frames orbiting the focal point about view-up (`out_0000.exr` ...)"},
       {"frames.orbit_degrees", numberText(d.frames.orbitDegrees), "total orbit angle"},
+      {"frames.select", "all frames",
+       "`\"A:B[:S]\"`: render only frames A, A+S, ... before B of the sequence (timesteps, time series or orbit), "
+       "as a Python slice (either bound may be left out, negative counts from the end; `\"A\"` is frame A alone); "
+       "outputs keep their frame numbers; `vrf render --frames` sets it"},
       {"output", quoted(d.output), "EXR path; the PNG preview gets the same name with `.png`"},
       {"threads", std::to_string(d.threads), "TBB threads (0 = all cores); `--threads` overrides"},
   };
@@ -390,6 +395,7 @@ SceneDesc parseScene(const std::string& jsonText, const std::string& source,
     ObjectReader f = r.child("frames");
     f.integer("orbit", scene.frames.orbitFrames, 0, 100000);
     f.number("orbit_degrees", scene.frames.orbitDegrees, -36000.0, 36000.0);
+    if (f.string("select", scene.frames.select)) (void)parseFrameSelection(scene.frames.select, source, "frames.select");
     f.finish();
   }
   r.finish();

@@ -7,7 +7,8 @@
 
 namespace vrf::io {
 
-/// `path`, then the pieces of a readable .pvtu (resolved against its directory). A .pvtu that
+/// `path`, then the pieces of a readable .pvtu or the block files of a .vtm (resolved against its
+/// directory). A .pvtu or .vtm that
 /// cannot be read or parsed yields only itself: the reader reports the problem when it loads.
 std::vector<std::filesystem::path> meshFiles(const std::filesystem::path& path);
 

@@ -22,7 +22,7 @@ struct LoadedMesh {
   mesh::HexMesh mesh;
   mesh::ValidationReport validation;
   std::vector<std::string> warnings;  ///< Under ValidationPolicy::Warn: one line per problem kind.
-  std::string format;                 ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu".
+  std::string format;                 ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu", "vtm".
 };
 
 /// True for a ".pvtu" path (any case): a partitioned file whose pieces can be read separately.

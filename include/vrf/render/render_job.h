@@ -23,6 +23,9 @@ struct RenderJobOptions {
   /// Files the run reads besides the scene's input and timesteps (the scene file): no output may
   /// resolve to one of them.
   std::vector<std::filesystem::path> inputPaths;
+  /// Timesteps may hold meshes of their own (a time series): the traversal is rebuilt when the
+  /// mesh changes instead of the change being an error. Set by runRenderJob for a time series.
+  bool timestepsMayChangeMesh = false;
 };
 
 /// Wall time of each phase, in seconds, summed over frames where a phase repeats. In a

@@ -88,6 +88,7 @@ struct TransferFunctionSettings {
 struct FrameSettings {
   int orbitFrames = 0;        ///< > 0: render N frames orbiting the focal point about view-up.
   double orbitDegrees = 360.0;
+  std::string select;         ///< "A:B[:S]": render only these frames of the sequence (frame_selection.h); empty = all.
 };
 
 /// The whole scene.
