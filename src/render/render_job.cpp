@@ -342,7 +342,8 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       auto start = Clock::now();
       renderer.reset();
       field.reset();
-      const bool geometryChanged = frameSource->load(frame - 1);
+      // Frame f of a timestep sequence is timestep f - 1 (-1: the input file); an orbit has one input.
+      const bool geometryChanged = frameSource->load(timestepFrames > 1 ? frame - 1 : -1);
       const mesh::HexMesh& mesh = frameSource->mesh();
       report.times.load += secondsSince(start);
       report.cells = frameSource->globalCells();
