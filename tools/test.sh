@@ -63,6 +63,8 @@ for target in "${fuzz_targets[@]}"; do
     scene_fuzz) cp scenes/*.json tests/data/regression/*.json tests/fuzz/seeds/scene/* "$work"/ ;;
     camera_file_fuzz) cp tests/fuzz/seeds/camera_file/*.session tests/fuzz/seeds/camera_file/*.pvcc \
                          tests/fuzz/seeds/camera_file/*.json "$work"/ ;;
+    time_series_fuzz) find tests/data tests/fuzz/seeds/time_series -type f \( -name '*.pvd' -o -name '*.series' -o -name '*.vtm' \) \
+                        -exec cp {} "$work"/ \; ;;
     png_fuzz) cp "$seeds"/*.png "$work"/ ;;
     tiff_fuzz) cp "$seeds"/*.tif "$work"/ ;;
     ppm_fuzz) cp "$seeds"/*.ppm "$work"/ ;;
