@@ -151,6 +151,7 @@ void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOpt
     firstFile = resolveInputPath(options.sceneDirectory, scene.input.file);
   std::optional<io::MeshCounts> firstCounts;
   const auto checkCounts = [&](const fs::path& path) {
+    if (options.timestepsMayChangeMesh) return;  // a time series may change its mesh
     if (!firstFile) firstFile = path;
     if (!firstCounts) firstCounts = io::peekMeshCounts(*firstFile);
     if (path == *firstFile) return;
@@ -163,7 +164,6 @@ void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOpt
                             firstFile->string() + " has " + std::to_string(*a) +
                             "; every timestep must have the first file's mesh");
     };
-    if (options.timestepsMayChangeMesh) return;  // a time series may change its mesh
     differ(firstCounts->nodes, counts.nodes, "nodes");
     differ(firstCounts->cells, counts.cells, "cells");
   };
