@@ -6,6 +6,7 @@
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/pvtu_reader.h"
 #include "vrf/io/vtk_xml_structured_reader.h"
+#include "vrf/io/vtm_reader.h"
 
 namespace vrf::io {
 
@@ -22,8 +23,14 @@ std::vector<std::filesystem::path> meshFiles(const std::filesystem::path& path) 
     return files;
   }
   const bool structured = isParallelXmlStructuredPath(path);
-  if ((!isPartitionedMeshPath(path) && !structured) || !std::filesystem::is_regular_file(path, error)) return files;
+  const bool multiBlock = lowerExtension(path) == ".vtm";
+  if ((!isPartitionedMeshPath(path) && !structured && !multiBlock) || !std::filesystem::is_regular_file(path, error))
+    return files;
   try {
+    if (multiBlock) {
+      for (const MultiBlockLeaf& leaf : parseVtmBlockList(readWholeFile(path), path)) files.push_back(leaf.file);
+      return files;
+    }
     const std::vector<std::filesystem::path> pieces = structured
                                                           ? parseParallelStructuredPieceList(readWholeFile(path), path)
                                                           : parsePvtuPieceList(readWholeFile(path), path);

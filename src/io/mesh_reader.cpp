@@ -13,6 +13,8 @@
 #include "vrf/mesh/hex_mesh.h"
 #include "vrf/io/pvtu_reader.h"
 #include "vrf/io/vtk_legacy_reader.h"
+#include "vrf/io/time_series.h"
+#include "vrf/io/vtm_reader.h"
 #include "vrf/io/vtu_reader.h"
 #include "vrf/io/vtk_xml_structured_reader.h"
 
@@ -70,6 +72,12 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
     if (format) *format = "pvtu";
     return readPvtu(path, limits);
   }
+  if (ext == ".vtm") {
+    if (format) *format = "vtm";
+    return readVtm(path, limits, notes);
+  }
+  if (isTimeSeriesPath(path))
+    throwInputError(path.string(), "", "a time series, not one mesh: `vrf render` renders it frame by frame");
   if (isParallelXmlStructuredPath(path)) {
     if (format) *format = ext.substr(1);
     return readParallelVtkXmlStructured(path, limits);
@@ -90,7 +98,7 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
   }
   if (ext != ".vtk" && ext != ".vtu" && !isXmlStructuredPath(path))
     throwInputError(path.string(), "", "unknown mesh format '" + ext +
-                                           "' (expected .vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti, .case, .exo, .e, .ex2 or .cgns)");
+                                           "' (expected .vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti, .vtm, .case, .exo, .e, .ex2 or .cgns)");
   if (ext == ".vtk") checkLegacyHead(path, limits);
   const std::string bytes = readInputFile(path);
   if (ext == ".vtu") {

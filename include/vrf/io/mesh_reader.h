@@ -25,7 +25,7 @@ struct LoadedMesh {
   mesh::HexMesh mesh;
   mesh::ValidationReport validation;
   std::vector<std::string> warnings;  ///< Under ValidationPolicy::Warn: one line per problem kind; then a note per skipped array.
-  std::string format;  ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu", "vts", ..., "pvti", "ensight-gold-binary", "ensight-gold-ascii", "exodus", "cgns".
+  std::string format;  ///< "vtk-legacy-ascii", "vtk-legacy-binary", "vtu", "pvtu", "vtm", "vts", ..., "pvti", "ensight-gold-binary", "ensight-gold-ascii", "exodus", "cgns".
   /// What the reader skipped (EnSight boundary parts, Exodus/CGNS surface blocks, solutions at
   /// other locations), one line each; also among the warnings, so that commands print them.
   std::vector<std::string> notes;
