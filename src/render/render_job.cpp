@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "frame_source.h"
@@ -20,11 +21,13 @@
 #include "vrf/core/parallel.h"
 #include "vrf/core/process_memory.h"
 #include "vrf/core/version_config.h"
+#include "vrf/image/auto_exposure.h"
 #include "vrf/image/exr.h"
 #include "vrf/image/png.h"
 #include "vrf/io/mesh_counts.h"
 #include "vrf/io/mesh_files.h"
 #include "vrf/parallel/compositing.h"
+#include "vrf/render/camera_framing.h"
 #include "vrf/render/scene_input.h"
 #include "vrf/render/work_budget.h"
 
@@ -180,19 +183,33 @@ void planOutputs(RunOutputs& outputs, const SceneDesc& scene, const RenderJobOpt
   if (!options.timingsPath.empty()) outputs.timings = plan.addOutput(options.timingsPath, "--timings");
 }
 
-/// Encodes frame `frame`'s EXR and PNG into their temporaries, then commits both together.
+/// The preview exposure of the run: the scene's, or the automatic one of its first frame `img`
+/// (on the writer, after compositing: the image every thread and rank count agrees on).
+double previewExposure(const SceneDesc& scene, const image::Image& img) {
+  return scene.image.exposure ? *scene.image.exposure : image::automaticExposure(img);
+}
+
+/// Encodes frame `frame`'s EXR and PNG into their temporaries, then commits both together. With
+/// a preview, the EXR header records its exposure, so that the PNG can be made again from the EXR.
 void writeFrame(const image::Image& img, RunOutputs& outputs, int frame, const SceneDesc& scene,
-                const CameraDesc& camera) {
+                const CameraDesc& camera, double exposure) {
   const auto index = static_cast<std::size_t>(frame);
   const std::size_t exr = outputs.exr[index];
   image::ExrOptions options;
   options.rgbaType = scene.image.half ? image::ExrPixelType::Half : image::ExrPixelType::Float;
   options.attributes = frameAttributes(scene, camera);
+  if (scene.image.png) {
+    char stops[32];
+    std::snprintf(stops, sizeof stops, "%.9g", static_cast<double>(static_cast<float>(exposure)));
+    options.attributes["vrf/preview_exposure"] = stops;
+    options.attributes["vrf/preview_exposure_rule"] =
+        scene.image.exposure ? "image.exposure" : "automatic: 99th percentile of covered luminance at 0.8";
+  }
   outputs.plan.open(exr).write(image::encodeExr(img, outputs.plan.outputPath(exr).string(), options));
   if (scene.image.png) {
     const std::size_t png = outputs.png[index];
     image::PreviewOptions preview;
-    preview.exposure = static_cast<float>(scene.image.exposure);
+    preview.exposure = static_cast<float>(exposure);
     outputs.plan.open(png).write(
         image::encodePng(image::encodePreview(img, preview), outputs.plan.outputPath(png).string()));
   }
@@ -204,26 +221,21 @@ void writeFrame(const image::Image& img, RunOutputs& outputs, int frame, const S
 CameraDesc resolveCamera(const SceneDesc& scene, const Bounds3f& bounds) {
   if (!scene.camera.automatic) return scene.camera.desc;
   const CameraDesc& given = scene.camera.desc;
+  FramingView view;
   // Look along +y, up +z (a side view of a cylinder standing on z), unless view_up says otherwise.
-  Vec3d viewDirection(0.0, 1.0, 0.0);
-  if (std::abs(given.viewUp.normalized().dot(viewDirection)) > 0.99) viewDirection = Vec3d(1.0, 0.0, 0.0);
-  CameraDesc desc = frameBounds(bounds, viewDirection, given.viewUp, given.viewAngle, given.projection);
-  if (desc.projection == Projection::Orthographic && !bounds.empty()) {
-    // Fit the projected box tightly: half of its larger screen extent, 5 % margin.
-    const double aspect = static_cast<double>(scene.image.width) / scene.image.height;
-    const Vec3d forward = viewDirection.normalized();
-    const Vec3d right = forward.cross(given.viewUp).normalized(), up = right.cross(forward);
-    double halfRight = 0.0, halfUp = 0.0;
-    const Vec3d centre = desc.focalPoint;
-    for (int corner = 0; corner < 8; ++corner) {
-      const Vec3d p((corner & 1) ? bounds.upper.x() : bounds.lower.x(), (corner & 2) ? bounds.upper.y() : bounds.lower.y(),
-                    (corner & 4) ? bounds.upper.z() : bounds.lower.z());
-      halfRight = std::max(halfRight, std::abs((p - centre).dot(right)));
-      halfUp = std::max(halfUp, std::abs((p - centre).dot(up)));
-    }
-    desc.parallelScale = 1.05 * std::max({halfUp, halfRight / aspect, 1e-30});
-  }
-  return desc;
+  view.viewDirection = Vec3d(0.0, 1.0, 0.0);
+  if (std::abs(given.viewUp.normalized().dot(view.viewDirection)) > 0.99) view.viewDirection = Vec3d(1.0, 0.0, 0.0);
+  view.viewUp = given.viewUp;
+  view.viewAngle = given.viewAngle;
+  view.projection = given.projection;
+  view.aspect = static_cast<double>(scene.image.width) / scene.image.height;
+  // An orbit keeps the distance of its first frame: fit the box from every frame's direction.
+  std::vector<double> orbitDegrees;
+  const int orbitFrames = scene.frames.orbitFrames;
+  for (int frame = 0; frame < orbitFrames && orbitFrames > 1; ++frame)
+    orbitDegrees.push_back(scene.frames.orbitDegrees * frame / orbitFrames);
+  view.orbitDegrees = orbitDegrees;
+  return fitBounds(bounds, view);
 }
 
 fs::path framePath(const fs::path& output, int index, int count) {
@@ -303,6 +315,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
   std::optional<PreparedField> field;
   std::optional<VolumeRenderer> renderer;
   std::optional<CameraDesc> baseCamera;
+  std::optional<double> exposure;  // The preview's, decided on the first frame.
 
   // A failure after the first frame keeps the frames already written (each is complete) and says so.
   try {
@@ -363,7 +376,8 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
 
     if (writer) {
       start = Clock::now();
-      writeFrame(img, outputs, frame, scene, cameraDesc);
+      if (!exposure) exposure = previewExposure(scene, img);
+      writeFrame(img, outputs, frame, scene, cameraDesc, *exposure);
       report.exrFiles.push_back(outputs.plan.outputPath(outputs.exr[static_cast<std::size_t>(frame)]));
       ++framesWritten;
       report.times.write += secondsSince(start);

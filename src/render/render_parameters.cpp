@@ -12,14 +12,14 @@ double defaultStep(const mesh::HexMesh& mesh) { return mesh::measureCells(mesh).
 
 namespace {
 
-/// Default: optical depth 10 across an eighth of the thinnest extent, the "turbid Kalliroscope"
-/// look of docs/model.md §3.3 (sigma0·d = 10 for a Taylor–Couette gap d of 1/8 of the height).
+/// Default: optical depth kDefaultOpticalDepth across the thinnest extent (docs/model.md §3.3):
+/// semi-opaque, so the picture shows structure below the first layer of flakes.
 double resolveSigma0(const SceneDesc& scene, const PreparedField& field) {
   if (scene.optics.sigma0 > 0.0) return scene.optics.sigma0;
   const Bounds3f& bounds = field.bounds;
   const Vec3d extent = bounds.empty() ? Vec3d::Ones() : Vec3d((bounds.upper - bounds.lower).cast<double>());
   const double thinnest = std::max(extent.minCoeff(), 1e-30);
-  return 80.0 / thinnest;
+  return kDefaultOpticalDepth / thinnest;
 }
 
 /// Scalar mode's transfer function; by default grey ramps over the data's range, with ParaView's

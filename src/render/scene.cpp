@@ -232,17 +232,23 @@ std::vector<SceneKey> makeSceneKeys() {
        "`image.depth_threshold`"},
       {"image.depth_threshold", numberText(d.image.depthThreshold), "accumulated opacity that defines the depth"},
       {"image.sample_count", flag(d.image.sampleCountChannel), "extra EXR channel `samples`"},
-      {"image.exposure", numberText(d.image.exposure), "PNG preview exposure in stops"},
+      {"image.exposure", "auto",
+       "PNG preview exposure in stops (the EXR stays linear); auto puts the 99th percentile of the luminance "
+       "inside the mesh (A > 0) at linear 0.8 (code 231), decided on the first frame; the EXR header's "
+       "`vrf/preview_exposure` holds the value used"},
       {"image.png", flag(d.image.png), "write a PNG preview next to the EXR"},
       {"sampling.step", "auto",
        "sample spacing Δs in world units; auto = half the mean cell edge (`vrf info --json`: `default_step`)"},
       {"sampling.traversal", nameOf(kTraversals, d.sampling.traversal),
        "`walk` (face-neighbour walk) or `all-hits` (Embree enumerates every cell)"},
       {"sampling.early_termination", numberText(d.sampling.earlyTermination), "stop a ray at this accumulated opacity"},
-      {"light.type", nameOf(kLights, d.light.kind), "or `\"directional\"`"},
+      {"light.type", nameOf(kLights, d.light.kind),
+       "or `\"headlight\"` (from the camera); the default lights the automatic camera's view from its top edge"},
       {"light.direction", vec3Text(d.light.direction), "toward the light (directional)"},
       {"light.intensity", numberText(d.light.intensity), ""},
-      {"optics.sigma0", "auto", "extinction of facing flakes (1/length); auto = 80 / smallest bounds extent"},
+      {"optics.sigma0", "auto",
+       "extinction of facing flakes (1/length); auto = " + numberText(kDefaultOpticalDepth) +
+           " / smallest bounds extent (semi-opaque: a ray sees into the flow)"},
       {"optics.albedo", arrayText(o.albedo), "flake colour"},
       {"optics.ambient", numberText(o.ambient), "k_a"},
       {"optics.diffuse", numberText(o.diffuse), "k_d"},
@@ -339,7 +345,7 @@ SceneDesc parseScene(const std::string& jsonText, const std::string& source,
     i.boolean("depth", s.depthChannel);
     i.number("depth_threshold", s.depthThreshold, 0.0, 1.0);
     i.boolean("sample_count", s.sampleCountChannel);
-    i.number("exposure", s.exposure, -30.0, 30.0);
+    if (double stops = 0.0; i.number("exposure", stops, -30.0, 30.0)) s.exposure = stops;
     i.boolean("png", s.png);
     i.finish();
   }

@@ -47,7 +47,9 @@ struct ImageSettings {
   bool depthChannel = false;       ///< Add "depth": t of the first sample past depth_threshold.
   double depthThreshold = 0.5;
   bool sampleCountChannel = false; ///< Add "samples": samples taken per pixel.
-  double exposure = 0.0;           ///< PNG preview exposure in stops.
+  /// PNG preview exposure in stops; unset = automatic (image/auto_exposure.h), decided on the
+  /// first frame and kept for the whole run so that a sequence does not flicker.
+  std::optional<double> exposure;
   bool png = true;                 ///< Write a PNG preview beside the EXR.
 };
 
@@ -58,13 +60,22 @@ struct SamplingSettings {
 };
 
 struct LightSettings {
-  LightKind kind = LightKind::Headlight;
+  // Directional from +z by default: across the automatic camera's view (along +y, up +z), so the
+  // flakes' orientation shows as light and shade; a headlight lights what it sees face-on, the
+  // same flakes that are most opaque, and flattens the picture.
+  LightKind kind = LightKind::Directional;
   Vec3d direction{0.0, 0.0, 1.0};  ///< Toward the light (directional only).
   double intensity = 1.0;
 };
 
+/// The default optical depth of facing flakes across the mesh's thinnest extent (optics.sigma0 =
+/// this / extent). Low enough that a ray sees several layers of flakes before it is opaque (the
+/// semi-opaque structure of a rheoscopic fluid, not its first skin; docs/model.md §3.3), high
+/// enough that the structure is not lost in a uniform haze.
+inline constexpr double kDefaultOpticalDepth = 10.0;
+
 struct OpticsSettings {
-  double sigma0 = 0.0;  ///< Extinction of facing flakes [1/length]; 0 = 10 / (shortest bounds extent / 8).
+  double sigma0 = 0.0;  ///< Extinction of facing flakes [1/length]; 0 = kDefaultOpticalDepth / shortest bounds extent.
   std::array<double, 3> albedo{0.90, 0.92, 0.95};
   double ambient = 0.1, diffuse = 0.6, specular = 0.3, shininess = 20.0;
   std::array<double, 3> background{0.0, 0.0, 0.0};
