@@ -243,7 +243,8 @@ std::vector<SceneKey> makeSceneKeys() {
        "`walk` (face-neighbour walk) or `all-hits` (Embree enumerates every cell)"},
       {"sampling.early_termination", numberText(d.sampling.earlyTermination), "stop a ray at this accumulated opacity"},
       {"light.type", nameOf(kLights, d.light.kind),
-       "or `\"headlight\"` (from the camera); the default lights the automatic camera's view from its top edge"},
+       "or `\"headlight\"` (from the camera); the default `light.direction` lights the automatic camera's view "
+       "from above and in front"},
       {"light.direction", vec3Text(d.light.direction), "toward the light (directional)"},
       {"light.intensity", numberText(d.light.intensity), ""},
       {"optics.sigma0", "auto",

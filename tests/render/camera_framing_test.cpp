@@ -119,7 +119,9 @@ std::pair<int, int> coveredExtent(const image::Image& img) {
 }
 
 TEST(CameraFraming, TheAutomaticCameraPutsTheRenderedBoxAtTheFraction) {
-  // toy-cases meshes the box [0,3] x [0,1]^2; a 90 x 60 image (aspect 1.5) seen along +y. The
+  // toy-cases meshes the box [0,3] x [0,1]^2, seen in scalar mode with one opacity everywhere (so
+  // every ray through the box covers its pixel; a fine step, so that the short chords past a
+  // perspective silhouette hold a sample too); a 90 x 60 image (aspect 1.5) seen along +y. The
   // expected extents follow from the geometry alone. Orthographic: scale = max(0.5, 1.5 / 1.5) / 0.9
   // = 10/9, so the box spans 3 / (2 · 1.5 · 10/9) = 0.9 of the width and 1 / (2 · 10/9) = 0.45 of
   // the height. Perspective: the near face (y = 0, half a unit before the centre) limits, at
@@ -134,7 +136,9 @@ TEST(CameraFraming, TheAutomaticCameraPutsTheRenderedBoxAtTheFraction) {
   for (const auto& c : cases) {
     const fs::path dir = test::makeTempDirectory("framing");
     const SceneDesc scene = parseScene(R"({"input": {"generator": "toy-cases", "resolution": [6, 2, 2]},
-                                           "model": "eigen", "image": {"width": 90, "height": 60, "png": false}})",
+                                           "model": "scalar", "image": {"width": 90, "height": 60, "png": false},
+                                           "sampling": {"step": 0.01},
+                                           "transfer_function": {"opacities": [[-1e9, 0.5], [1e9, 0.5]]}})",
                                        "test",
                                        {std::string("camera.projection=") + c.projection,
                                         std::string("output=\"") + (dir / "f.exr").string() + "\""});

@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 TEST(RenderJob, WritesExrWithAttributesAndExtraChannelsAndAPngAtomically) {
   const fs::path dir = test::makeTempDirectory("job");
   SceneDesc scene = parseScene(R"({"input": {"generator": "taylor-vortex", "resolution": [4, 24, 8]},
-                                   "image": {"width": 24, "height": 16, "depth": true, "sample_count": true}})",
+                                   "image": {"width": 24, "height": 16, "depth": true, "sample_count": true,
+                                             "exposure": 0}})",
                                "test", {std::string("output=\"") + (dir / "frame.exr").string() + "\""});
   RenderJobOptions options;
   options.quiet = true;
@@ -65,6 +66,72 @@ TEST(RenderJob, WritesExrWithAttributesAndExtraChannelsAndAPngAtomically) {
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"frame.exr", "frame.png"}));  // no temporary files left behind
+  fs::remove_all(dir);
+}
+
+/// The largest code difference between `png` and the sRGB encoding (IEC 61966-2-1, written out
+/// here) of `exr`'s colour times 2^stops.
+double largestPreviewCodeError(const image::Image& exr, const image::Image& png, double stops) {
+  const auto srgb = [](double v) {
+    v = std::clamp(v, 0.0, 1.0);
+    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+  };
+  double largest = 0.0;
+  for (int y = 0; y < exr.height(); ++y)
+    for (int x = 0; x < exr.width(); ++x)
+      for (const char* name : {"R", "G", "B"})
+        largest = std::max(largest, std::abs(srgb(exr.at(x, y, exr.channel(name)) * std::exp2(stops)) -
+                                             png.at(x, y, png.channel(name))) * 255.0);
+  return largest;
+}
+
+TEST(RenderJob, TheAutomaticPreviewExposureFollowsTheDocumentedRuleAndIsRecorded) {
+  const fs::path dir = test::makeTempDirectory("autoexposure");
+  const SceneDesc scene = parseScene(R"({"input": {"generator": "taylor-vortex", "resolution": [4, 24, 8]},
+                                         "image": {"width": 32, "height": 24}})",
+                                     "test", {std::string("output=\"") + (dir / "f.exr").string() + "\""});
+  RenderJobOptions options;
+  options.quiet = true;
+  runRenderJob(scene, options);
+  image::ExrAttributes attributes;
+  const image::Image exr = image::readExr(dir / "f.exr", &attributes);
+  // The rule of docs/scene.md, computed here from the EXR's pixels: Rec. 709 luminance of the
+  // covered pixels, 99th percentile by nearest rank, brought to linear 0.8.
+  std::vector<double> covered;
+  for (int y = 0; y < exr.height(); ++y)
+    for (int x = 0; x < exr.width(); ++x)
+      if (exr.at(x, y, exr.channel("A")) > 0.0f)
+        covered.push_back(0.2126 * exr.at(x, y, exr.channel("R")) + 0.7152 * exr.at(x, y, exr.channel("G")) +
+                          0.0722 * exr.at(x, y, exr.channel("B")));
+  ASSERT_GT(covered.size(), 100u);
+  std::sort(covered.begin(), covered.end());
+  const double p99 = covered[static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(covered.size()))) - 1];
+  const double expected = std::log2(0.8 / p99);
+  const double recorded = std::stod(attributes.at("vrf/preview_exposure"));
+  EXPECT_NEAR(recorded, expected, 1e-6);
+  EXPECT_NE(attributes.at("vrf/preview_exposure_rule").find("automatic"), std::string::npos);
+  // The recorded value reproduces the preview.
+  EXPECT_LE(largestPreviewCodeError(exr, image::readPng(dir / "f.png"), recorded), 0.51);
+  fs::remove_all(dir);
+}
+
+TEST(RenderJob, AnExplicitExposureWinsAndNeverTouchesTheExr) {
+  const fs::path dir = test::makeTempDirectory("explicitexposure");
+  const std::string scene = R"({"input": {"generator": "taylor-vortex", "resolution": [4, 24, 8]},
+                                "image": {"width": 32, "height": 24}})";
+  RenderJobOptions options;
+  options.quiet = true;
+  runRenderJob(parseScene(scene, "test", {"output=\"" + (dir / "auto.exr").string() + "\""}), options);
+  runRenderJob(parseScene(scene, "test", {"output=\"" + (dir / "set.exr").string() + "\"", "image.exposure=1.5"}),
+               options);
+  image::ExrAttributes automatic, set;
+  const image::Image autoExr = image::readExr(dir / "auto.exr", &automatic);
+  const image::Image setExr = image::readExr(dir / "set.exr", &set);
+  EXPECT_TRUE(image::identical(autoExr, setExr)) << image::firstDifference(autoExr, setExr);
+  EXPECT_EQ(set.at("vrf/preview_exposure"), "1.5");
+  EXPECT_EQ(set.at("vrf/preview_exposure_rule"), "image.exposure");
+  EXPECT_NE(automatic.at("vrf/preview_exposure"), "1.5");
+  EXPECT_LE(largestPreviewCodeError(setExr, image::readPng(dir / "set.png"), 1.5), 0.51);
   fs::remove_all(dir);
 }
 

@@ -79,6 +79,27 @@ TEST(SceneDefaults, TableShowsTheValuesTheParserApplies) {
   EXPECT_EQ(text("sampling.traversal"), "`\"walk\"`");
   EXPECT_EQ(text("output"), "`\"out/render.exr\"`");
   EXPECT_EQ(text("image.width"), "512");
+  // Issue 14's first-picture defaults.
+  EXPECT_EQ(text("image.exposure"), "auto");
+  EXPECT_EQ(text("light.type"), "`\"directional\"`");
+  EXPECT_EQ(text("light.direction"), "`[0, -0.5, 0.866025]`");
+}
+
+TEST(SceneDefaults, TheDefaultExtinctionIsOpticalDepthTenAcrossTheThinnestExtent) {
+  // The channel395 box, 4 x 2 x 2: sigma0 = 10 / 2; an explicit sigma0 is kept.
+  SceneDesc scene;
+  PreparedField field;
+  field.bounds.extend(Vec3f(0, 0, 0));
+  field.bounds.extend(Vec3f(4, 2, 2));
+  EXPECT_DOUBLE_EQ(resolveParameters(scene, field).sigma0, 5.0);
+  scene.optics.sigma0 = 40.0;
+  EXPECT_DOUBLE_EQ(resolveParameters(scene, field).sigma0, 40.0);
+}
+
+TEST(SceneDefaults, AnExplicitExposureIsKeptEvenAtZero) {
+  EXPECT_EQ(parseScene(R"({"input": "m.vtu", "image": {"exposure": 0}})", "s.json").image.exposure, 0.0);
+  EXPECT_EQ(parseScene(R"({"input": "m.vtu"})", "s.json", {"image.exposure=-1.5"}).image.exposure, -1.5);
+  EXPECT_THROW(parseScene(R"({"input": "m.vtu"})", "s.json", {"image.exposure=31"}), InputError);
 }
 
 TEST(SceneDefaults, EveryTabulatedKeyIsOneTheParserReads) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "support/error_capture.h"
 
 #include "vrf/core/error.h"
@@ -23,7 +25,9 @@ TEST(Scene, DefaultsWhenOnlyInputIsGiven) {
   EXPECT_EQ(s.image.width, 512);
   EXPECT_DOUBLE_EQ(s.optics.ambient, 0.1);
   EXPECT_DOUBLE_EQ(s.optics.shininess, 20.0);
-  EXPECT_EQ(s.light.kind, LightKind::Headlight);
+  EXPECT_EQ(s.light.kind, LightKind::Directional);
+  EXPECT_NEAR((s.light.direction - Vec3d(0, -0.5, std::sqrt(0.75))).norm(), 0.0, 1e-15);
+  EXPECT_FALSE(s.image.exposure.has_value());  // automatic preview exposure
   EXPECT_EQ(s.sampling.traversal, accel::TraversalKind::FaceWalk);
 }
 

@@ -60,11 +60,12 @@ struct SamplingSettings {
 };
 
 struct LightSettings {
-  // Directional from +z by default: across the automatic camera's view (along +y, up +z), so the
-  // flakes' orientation shows as light and shade; a headlight lights what it sees face-on, the
-  // same flakes that are most opaque, and flattens the picture.
+  // Directional by default, from above and in front of the automatic camera (which looks along
+  // +y with +z up): 30° from +z toward -y. Raking light shows the flakes' orientation as light
+  // and shade; a headlight lights the flakes it sees face-on, the same ones that are most opaque,
+  // and flattens the picture.
   LightKind kind = LightKind::Directional;
-  Vec3d direction{0.0, 0.0, 1.0};  ///< Toward the light (directional only).
+  Vec3d direction{0.0, -0.5, 0.8660254037844386};  ///< Toward the light (unit; directional only).
   double intensity = 1.0;
 };
 
