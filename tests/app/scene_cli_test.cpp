@@ -82,9 +82,9 @@ TEST_F(SceneCli, InfoReportsTheResolvedCameraAndStep) {
   const test::CommandResult r = runVrf({"info", "--json", mesh});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const nlohmann::json info = nlohmann::json::parse(r.out);
-  // ParaView-style reset: the bounding sphere (radius sqrt(6)/2 about (1, 0.5, 0.5)) fills the
-  // 30-degree view, looking along +y.
-  const double distance = std::sqrt(6.0) / 2.0 / std::sin(15.0 * std::numbers::pi / 180.0);
+  // The box's corners fitted at 0.9 of the half-width, looking along +y: the near face (half a
+  // unit before the centre, half-width 1) limits the 30-degree view; tan 15° = 2 - sqrt(3).
+  const double distance = 1.0 / (0.9 * (2.0 - std::sqrt(3.0))) + 0.5;
   EXPECT_TRUE(info["camera_automatic"].get<bool>());
   EXPECT_EQ(info["camera"]["focal_point"], nlohmann::json::parse("[1.0, 0.5, 0.5]"));
   EXPECT_NEAR(info["camera"]["position"][1].get<double>(), 0.5 - distance, 1e-12);
@@ -92,14 +92,14 @@ TEST_F(SceneCli, InfoReportsTheResolvedCameraAndStep) {
   EXPECT_DOUBLE_EQ(info["default_step"].get<double>(), 0.5);  // half the unit shortest edge
   EXPECT_DOUBLE_EQ(info["default_unit_distance"].get<double>(), 1.0);
 
-  // With a scene: its orthographic 200 x 100 framing fits the box's 2 x 1 side view with 5 %.
+  // With a scene: its orthographic 200 x 100 framing fits the box's 2 x 1 side view at 0.9.
   const std::string scene = write("s.json", R"({"input": "x.vtu", "camera": {"projection": "orthographic"},
       "image": {"width": 200, "height": 100}})");
   const test::CommandResult s = runVrf({"info", "--json", mesh, "--scene", scene});
   ASSERT_EQ(s.exitCode, 0) << s.err;
   const nlohmann::json withScene = nlohmann::json::parse(s.out);
   EXPECT_EQ(withScene["camera"]["projection"], "orthographic");
-  EXPECT_NEAR(withScene["camera"]["parallel_scale"].get<double>(), 1.05 * 0.5, 1e-12);
+  EXPECT_NEAR(withScene["camera"]["parallel_scale"].get<double>(), 0.5 / 0.9, 1e-12);
   EXPECT_EQ(withScene["image"], nlohmann::json::parse("[200, 100]"));
 }
 

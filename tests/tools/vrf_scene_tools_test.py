@@ -33,8 +33,9 @@ class SceneTools(unittest.TestCase):
             r = tools.resolved_render(VRF, MESH, path)
         finally:
             os.remove(path)
-        # Bounding sphere of radius sqrt(6)/2 about (1, 0.5, 0.5) fills 30 degrees, looking along +y.
-        distance = math.sqrt(6.0) / 2.0 / math.sin(math.radians(15.0))
+        # The box [0,2] x [0,1]^2 seen along +y, fitted at 0.9 of the half-width: its near face
+        # (half a unit before the centre, half-width 1) limits, tan 15 degrees = 2 - sqrt(3).
+        distance = 1.0 / (0.9 * (2.0 - math.sqrt(3.0))) + 0.5
         self.assertTrue(r["camera_automatic"])
         self.assertEqual(r["camera"]["focal_point"], [1.0, 0.5, 0.5])
         self.assertAlmostEqual(r["camera"]["position"][1], 0.5 - distance, places=12)
