@@ -68,8 +68,12 @@ int main(int argc, char** argv) {
   const vrf::mesh::HexMesh mesh = vrf::gen::generateMesh(g);
   const double generateSeconds = seconds(start);
 
+  // The optics the measurements of docs/performance.md were made with (the defaults before issue
+  // 14): a headlight and sigma0 = 80 / the mesh's unit height, so that the workload stays comparable.
   vrf::render::SceneDesc scene = vrf::render::parseScene(
-      R"({"input": "bench", "model": ")" + model + R"(", "camera": {"projection": "orthographic"}})", "bench");
+      R"({"input": "bench", "model": ")" + model +
+          R"(", "camera": {"projection": "orthographic"}, "light": {"type": "headlight"}, "optics": {"sigma0": 80}})",
+      "bench");
   scene.image.width = scene.image.height = size;
   start = Clock::now();
   const vrf::render::PreparedField field = vrf::render::prepareField(mesh, scene, "bench");
