@@ -85,6 +85,8 @@ TEST(VolumeRenderer, EarlyTerminationStopsOpaqueRaysAndCutsSamples) {
 SceneDesc flakeScene(const char* model) {
   SceneDesc s = parseScene(std::string(R"({"input": "unused.vtu", "model": ")") + model + "\"}", "test");
   s.optics.sigma0 = 4.0;
+  // The headlight these images and their tolerances were measured with (the default before issue 14).
+  s.light.kind = LightKind::Headlight;
   return s;
 }
 
