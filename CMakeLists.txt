@@ -17,8 +17,12 @@ set(VRF_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefin
 
 include(cmake/vrf_warnings.cmake)
 include(cmake/vrf_dependencies.cmake)
+include(cmake/vrf_python.cmake)
 
 add_subdirectory(src)
+if(VRF_PYTHON)
+  add_subdirectory(python)
+endif()
 if(VRF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -28,16 +28,10 @@ void printWarnings(const std::vector<std::string>& warnings, const RenderJobOpti
 }
 
 mesh::HexMesh loadInput(const SceneDesc& scene, const RenderJobOptions& options, std::string& source) {
-  if (!scene.input.generator.empty()) {
-    const gen::GenerateOptions g = generatorOptions(scene.input);
-    source = "generator " + g.flow;
-    return gen::generateMesh(g);
-  }
-  const fs::path path = resolveInputPath(options.sceneDirectory, scene.input.file);
-  source = path.string();
-  io::LoadedMesh loaded = io::readMesh(path, {options.validation});
-  printWarnings(loaded.warnings, options);
-  return std::move(loaded.mesh);
+  SceneInputMesh input = loadSceneInput(scene, options.sceneDirectory, options.validation);
+  printWarnings(input.warnings, options);
+  source = std::move(input.source);
+  return std::move(input.mesh);
 }
 
 /// Replaces the point data of `mesh` by that of timestep file `path`, which must hold the same mesh.

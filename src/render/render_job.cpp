@@ -24,6 +24,7 @@
 #include "vrf/image/png.h"
 #include "vrf/io/mesh_counts.h"
 #include "vrf/io/mesh_files.h"
+#include "vrf/render/mesh_frames.h"
 #include "vrf/parallel/compositing.h"
 #include "vrf/render/scene_input.h"
 #include "vrf/render/work_budget.h"
@@ -337,8 +338,7 @@ RenderReport runRenderJob(const SceneDesc& scene, const RenderJobOptions& option
       if (!baseCamera) baseCamera = resolveCamera(scene, field->bounds);
     }
 
-    const CameraDesc cameraDesc =
-        orbitFrames > 1 ? orbit(*baseCamera, scene.frames.orbitDegrees * frame / orbitFrames) : *baseCamera;
+    const CameraDesc cameraDesc = frameCamera(scene, *baseCamera, frame);
     const Camera camera(cameraDesc, scene.image.width, scene.image.height);
     auto start = Clock::now();
     FrameStats stats;

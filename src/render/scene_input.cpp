@@ -1,5 +1,7 @@
 #include "vrf/render/scene_input.h"
 
+#include "vrf/io/mesh_reader.h"
+
 namespace vrf::render {
 
 gen::GenerateOptions generatorOptions(const InputDesc& input) {
@@ -20,6 +22,23 @@ gen::GenerateOptions generatorOptions(const InputDesc& input) {
 std::filesystem::path resolveInputPath(const std::filesystem::path& base, const std::string& file) {
   const std::filesystem::path p(file);
   return p.is_absolute() ? p : base / p;
+}
+
+SceneInputMesh loadSceneInput(const SceneDesc& scene, const std::filesystem::path& base,
+                              mesh::ValidationPolicy validation) {
+  SceneInputMesh input;
+  if (!scene.input.generator.empty()) {
+    const gen::GenerateOptions g = generatorOptions(scene.input);
+    input.source = "generator " + g.flow;
+    input.mesh = gen::generateMesh(g);
+    return input;
+  }
+  const std::filesystem::path path = resolveInputPath(base, scene.input.file);
+  input.source = path.string();
+  io::LoadedMesh loaded = io::readMesh(path, {validation});
+  input.mesh = std::move(loaded.mesh);
+  input.warnings = std::move(loaded.warnings);
+  return input;
 }
 
 }  // namespace vrf::render

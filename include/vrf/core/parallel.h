@@ -25,6 +25,11 @@ class ThreadLimit {
   void* control_ = nullptr;
 };
 
+/// Runs `work` in a TBB task arena of `threads` threads (0 = all hardware threads): the parallel
+/// work inside uses at most that many, without changing the process-wide limit, so that callers
+/// in one process (the Python module) can each choose their own count.
+void runWithThreads(int threads, const std::function<void()>& work);
+
 /// The number of threads parallel work currently uses.
 int activeThreadCount();
 
