@@ -277,11 +277,13 @@ py::object render(const py::object& meshOrPath, const py::object& sceneValue, st
   std::vector<vrf::image::Image> images;
   std::vector<vrf::render::CameraDesc> cameras;
   std::vector<vrf::render::FrameStats> stats;
+  std::vector<std::string> warnings;
   {
     py::gil_scoped_release release;
     vrf::runWithThreads(threadCount, [&] {
       vrf::render::SceneInputMesh input;
       if (!mesh) input = vrf::render::loadSceneInput(scene, ".", policy);
+      warnings = input.warnings;
       const vrf::render::MeshFrames frames(mesh ? mesh->mesh : input.mesh, scene, mesh ? mesh->source : input.source);
       for (int frame = 0; frame < frames.frameCount(); ++frame) {
         stats.emplace_back();
@@ -290,6 +292,8 @@ py::object render(const py::object& meshOrPath, const py::object& sceneValue, st
       }
     });
   }
+  // Validation warnings (invalid="warn") of a mesh read here, as `vrf render` prints them.
+  for (const std::string& warning : warnings) py::module_::import("warnings").attr("warn")("vrf: " + warning);
   py::list results;
   for (std::size_t f = 0; f < images.size(); ++f) {
     py::dict result = imageArrays(images[f]);
@@ -301,7 +305,7 @@ py::object render(const py::object& meshOrPath, const py::object& sceneValue, st
     result["stats"] = counters;
     results.append(result);
   }
-  if (scene.frames.orbitFrames > 1) return std::move(results);
+  if (scene.frames.orbitFrames > 1) return results;
   return results[0];
 }
 
@@ -494,11 +498,12 @@ PYBIND11_MODULE(vrf, m) {
         "Reads a .vtk, .vtu or .pvtu mesh and validates it (invalid='warn' keeps an invalid mesh)");
   m.def("render", &render, py::arg("mesh_or_path") = py::none(), py::arg("scene") = py::none(),
         py::kw_only(), py::arg("threads") = py::none(), py::arg("invalid") = "error",
-        "Renders a Mesh, a mesh file, or (None) the scene's own input with a scene dict (the keys of a scene "
-        "file, docs/scene.md). Returns a dict: 'rgba' (H, W, 4) float32 premultiplied with the background "
-        "applied, 'depth' / 'samples' (H, W) when the scene asks for them, 'camera' and 'stats'; a list of "
-        "such dicts for an orbit (frames.orbit > 1). Nothing is written. threads: a TBB arena of that many "
-        "threads (0 = all cores; default the scene's threads). The GIL is released while rendering.");
+        "Renders a Mesh, a mesh file, or (None) the scene's own input (relative paths from the current "
+        "directory) with a scene dict (the keys of a scene file, docs/scene.md). Returns a dict: 'rgba' "
+        "(H, W, 4) float32 premultiplied with the background applied, 'depth' / 'samples' (H, W) when the "
+        "scene asks for them, 'camera' and 'stats'; a list of such dicts for an orbit (frames.orbit > 1). "
+        "Nothing is written. threads: a TBB arena of that many threads (0 = all cores; default the scene's "
+        "threads). The GIL is released while rendering.");
   m.def("derive", &derive, py::arg("mesh_or_path"), py::kw_only(), py::arg("method") = "tensor",
         py::arg("placement") = "sample", py::arg("solver") = "closed-form", py::arg("derived") = "",
         py::arg("velocity_array") = "", py::arg("gradient_array") = "", py::arg("clip_box") = py::none(),
