@@ -1,6 +1,8 @@
 # The Python module `vrf`: bindings over the C++ modules (io, mesh, render, orientation, image),
 # built as build/<preset>/python/vrf.<abi>.so so that `PYTHONPATH=build/release/python` imports it.
-pybind11_add_module(vrf_python MODULE vrf_module.cpp)
+# NO_EXTRAS: no link-time optimisation (GCC 12 reports a false -Wstringop-overflow inside std::string
+# when LTO inlines across the libraries) and no stripping.
+pybind11_add_module(vrf_python MODULE NO_EXTRAS vrf_module.cpp)
 target_link_libraries(vrf_python PRIVATE vrf::render vrf::orientation vrf::io vrf::image vrf::core
                                          nlohmann_json::nlohmann_json)
 set_target_properties(vrf_python PROPERTIES OUTPUT_NAME vrf

@@ -180,8 +180,14 @@ vrf::render::SceneDesc sceneArgument(const py::object& scene, const std::optiona
     input["file"] = *inputFile;
     root["input"] = input;
   }
-  const std::string text =
-      py::cast<std::string>(py::module_::import("json").attr("dumps")(root, py::arg("allow_nan") = false));
+  std::string text;
+  try {
+    text = py::cast<std::string>(py::module_::import("json").attr("dumps")(root, py::arg("allow_nan") = false));
+  } catch (py::error_already_set& error) {
+    // A NaN or infinity (JSON has none), or a value that is not JSON (a set, an object).
+    if (!error.matches(PyExc_ValueError) && !error.matches(PyExc_TypeError)) throw;
+    vrf::throwInputError("scene", "", std::string("is not JSON: ") + error.value().attr("__str__")().cast<std::string>());
+  }
   return vrf::render::parseScene(text, "scene");
 }
 

@@ -102,8 +102,10 @@ def test_scene_errors_are_the_scene_parser_messages():
         vrf.render(unit_hex_mesh(), {"no_such_key": 1})
     with pytest.raises(vrf.InputError, match=r"^scene: image\.width: "):
         vrf.render(unit_hex_mesh(), {"image": {"width": -3}})
-    with pytest.raises(vrf.InputError):
+    with pytest.raises(vrf.InputError, match=r"^scene: is not JSON: Out of range float"):
         vrf.render(unit_hex_mesh(), {"image": {"width": float("nan")}})
+    with pytest.raises(vrf.InputError, match=r"^scene: is not JSON: "):
+        vrf.render(unit_hex_mesh(), {"image": {1, 2}})
     with pytest.raises(vrf.InputError, match=r"^vrf\.render: threads: "):
         vrf.render(unit_hex_mesh(), None, threads=-1)
 
