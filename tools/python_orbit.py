@@ -37,7 +37,7 @@ def main():
         "input": {"velocity_array": args.velocity},
         "model": "tensor",
         "image": {"width": args.size, "height": args.size},
-        # A three-quarter view from above; the orbit turns about view-up (z).
+        # vrf's automatic framing of the mesh; the orbit turns it about view-up (z).
         "camera": {"view_up": [0, 0, 1]},
         "frames": {"orbit": args.frames},
     }

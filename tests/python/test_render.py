@@ -97,6 +97,19 @@ def test_orbit_gives_one_frame_per_step():
     np.testing.assert_allclose(distances, distances[0], rtol=1e-9)
 
 
+def test_orbit_frames_equal_the_cli_orbit(tmp_path, vrf_cli, tests_dir):
+    mesh = tests_dir / "data/openfoam/vtk-legacy-ascii/cavity432_0.vtk"
+    scene = {"input": {"velocity_array": "U"}, "image": {"width": 24, "height": 24}, "frames": {"orbit": 3}}
+    cli = vrf_cli("render", "--quiet", "--input", mesh, "--set", "input.velocity_array=U", "--set", "image.width=24",
+                  "--set", "image.height=24", "--set", "frames.orbit=3", "-o", tmp_path / "orbit.exr")
+    assert cli.returncode == 0, cli.stderr
+    frames = vrf.render(mesh, scene, threads=2)
+    for index, frame in enumerate(frames):
+        reference = vrf.read_image(tmp_path / f"orbit_{index:04d}.exr")["rgba"]
+        np.testing.assert_allclose(frame["rgba"], reference, rtol=0, atol=1e-6)
+    assert not np.array_equal(frames[0]["rgba"], frames[1]["rgba"])
+
+
 def test_scene_errors_are_the_scene_parser_messages():
     with pytest.raises(vrf.InputError, match=r"^scene: .*no_such_key"):
         vrf.render(unit_hex_mesh(), {"no_such_key": 1})
@@ -130,7 +143,7 @@ def test_the_gil_is_released_while_rendering():
     worker.join()
     assert seconds and seconds[0] > 0.05
     # Holding the GIL would stall this loop for the whole render.
-    assert largest_gap < 0.5 * seconds[0]
+    assert largest_gap < 0.5 * seconds[0], (largest_gap, seconds[0])
 
 
 def test_compare_metrics_of_known_images():
