@@ -22,6 +22,8 @@ ctest --preset release
 # two that run vrf under an address-space limit (hostile_input_test, info_claims_test: ASan
 # reserves terabytes of shadow address space, so no sanitized process starts under RLIMIT_AS;
 # the corpus CLI test, cli_test, runs every hostile file through the sanitized vrf instead).
+# The Python module and its pytest suite (ctest python_module) run in the Release stage only: an
+# instrumented module cannot load into the uninstrumented python3, so VRF_PYTHON is off here.
 cmake --preset asan >/dev/null
 asan_tests=()
 for f in tests/*/*_test.cpp; do
