@@ -17,6 +17,7 @@ set(VRF_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefin
 
 include(cmake/vrf_warnings.cmake)
 include(cmake/vrf_dependencies.cmake)
+include(cmake/vrf_python.cmake)
 
 add_subdirectory(src)
 if(VRF_BUILD_TESTS)
@@ -25,4 +26,7 @@ if(VRF_BUILD_TESTS)
 endif()
 if(VRF_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(VRF_PYTHON)
+  add_subdirectory(python)  # after enable_testing(): it registers the pytest suite
 endif()

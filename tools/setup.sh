@@ -11,6 +11,7 @@ packages=(
   libpng-dev libtiff-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
   libexodusii-dev libnetcdf-dev libcgns-dev
   python3 python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 missing=()

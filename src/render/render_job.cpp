@@ -27,6 +27,7 @@
 #include "vrf/image/png.h"
 #include "vrf/io/mesh_counts.h"
 #include "vrf/io/mesh_files.h"
+#include "vrf/render/mesh_frames.h"
 #include "vrf/parallel/compositing.h"
 #include "vrf/render/camera_framing.h"
 #include "vrf/render/frame_selection.h"
@@ -381,8 +382,7 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       if (!baseCamera) baseCamera = resolveCamera(scene, field->bounds);
     }
 
-    const CameraDesc cameraDesc =
-        orbitFrames > 1 ? orbit(*baseCamera, scene.frames.orbitDegrees * frame / orbitFrames) : *baseCamera;
+    const CameraDesc cameraDesc = frameCamera(scene, *baseCamera, frame);
     const Camera camera(cameraDesc, scene.image.width, scene.image.height);
     auto start = Clock::now();
     FrameStats stats;
