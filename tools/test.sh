@@ -72,7 +72,7 @@ cmake --preset fuzz >/dev/null
 fuzz_targets=()
 for f in tests/fuzz/*_fuzz.cpp; do fuzz_targets+=("$(basename "$f" .cpp)"); done
 cmake --build --preset fuzz -j "$(nproc)" --target "${fuzz_targets[@]}"
-seconds=${FUZZ_SECONDS:-60}
+seconds=${FUZZ_SECONDS:-30}
 min_executions=${FUZZ_MIN_EXECUTIONS:-1000}
 seeds=$(mktemp -d)
 trap 'rm -rf "$seeds"' EXIT

@@ -10,6 +10,7 @@
 
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
+#include "vrf/io/listed_file.h"
 
 namespace vrf::io {
 namespace {
@@ -112,14 +113,13 @@ fs::path resolveCaseFile(const fs::path& casePath, std::string_view name, bool a
   if (name.empty()) throwInputError(source, place, "empty file name");
   if (std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }))
     throwInputError(source, place, "file name holds a control character");
-  const fs::path relative = fs::path(std::string(name)).lexically_normal();
-  const bool outside = relative.is_absolute() || relative.has_root_name() || (!relative.empty() && *relative.begin() == "..");
+  const auto [resolved, outside] = resolveListedFile(casePath, name);
   if (outside && !allowOutside)
     throwInputError(source, place,
                     "file \"" + std::string(name) +
                         "\" leaves the folder of the .case; its files must lie in it or below it "
                         "(--allow-outside-pieces follows such paths)");
-  return (relative.is_absolute() ? relative : casePath.parent_path() / relative).lexically_normal();
+  return resolved;
 }
 
 class CaseParser {
