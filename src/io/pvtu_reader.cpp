@@ -5,6 +5,7 @@
 #include <cstring>
 #include <pugixml.hpp>
 
+#include "vtk_xml_root.h"
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
 #include "vrf/io/piece_paths.h"
@@ -14,13 +15,6 @@
 namespace vrf::io {
 namespace {
 
-std::string lineAt(std::string_view bytes, std::ptrdiff_t offset) {
-  if (offset < 0) return "";
-  const auto end = std::min(static_cast<std::size_t>(offset), bytes.size());
-  return "line " +
-         std::to_string(std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(end), '\n') + 1);
-}
-
 std::string pieceName(std::size_t index) { return "piece " + std::to_string(index); }
 
 }  // namespace
@@ -29,20 +23,11 @@ std::vector<std::filesystem::path> parsePvtuPieceList(std::string_view bytes, co
                                                       bool allowOutsidePieces) {
   const std::string source = path.string();
   pugi::xml_document document;
-  const pugi::xml_parse_result result = document.load_buffer(bytes.data(), bytes.size());
-  if (!result) throwInputError(source, lineAt(bytes, result.offset), std::string("XML error: ") + result.description());
-  const pugi::xml_node root = document.child("VTKFile");
-  if (!root) throwInputError(source, "", "no <VTKFile> root element (not a VTK XML file)");
-  const std::string_view type = root.attribute("type").value();
-  if (type != "PUnstructuredGrid")
-    throwInputError(source, "VTKFile (" + lineAt(bytes, root.offset_debug()) + ")",
-                    "type '" + std::string(type) + "' is not PUnstructuredGrid");
-  const pugi::xml_node grid = root.child("PUnstructuredGrid");
-  if (!grid) throwInputError(source, "VTKFile", "no <PUnstructuredGrid> element");
+  const pugi::xml_node grid = xml::loadVtkXmlRoot(document, bytes, source, "PUnstructuredGrid");
   PiecePathList pieces(path, allowOutsidePieces);
   for (pugi::xml_node piece : grid.children("Piece"))
     pieces.add(piece.attribute("Source").value(),
-               "Piece " + std::to_string(pieces.paths().size()) + " (" + lineAt(bytes, piece.offset_debug()) + ")");
+               "Piece " + std::to_string(pieces.paths().size()) + " (" + xml::lineOf(bytes, piece.offset_debug()) + ")");
   if (pieces.paths().empty()) throwInputError(source, "PUnstructuredGrid", "no <Piece> element");
   return pieces.paths();
 }

@@ -6,6 +6,7 @@
 #include <pugixml.hpp>
 #include <system_error>
 
+#include "vtk_xml_root.h"
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
 #include "vrf/io/listed_file.h"
@@ -16,12 +17,6 @@ namespace vrf::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lineOf(std::string_view bytes, std::ptrdiff_t offset) {
-  if (offset < 0) return "";
-  const auto end = std::min(static_cast<std::size_t>(offset), bytes.size());
-  return "line " + std::to_string(std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(end), '\n') + 1);
-}
 
 /// Quoted for a one-line message whatever bytes the name holds.
 std::string quotedName(std::string_view name) {
@@ -62,21 +57,12 @@ std::optional<double> parseTime(std::string_view text) {
 std::vector<TimeSeriesEntry> parsePvd(std::string_view bytes, const fs::path& path, bool allowOutsideFiles) {
   const std::string source = path.string();
   pugi::xml_document document;
-  const pugi::xml_parse_result result = document.load_buffer(bytes.data(), bytes.size());
-  if (!result) throwInputError(source, lineOf(bytes, result.offset), std::string("XML error: ") + result.description());
-  const pugi::xml_node root = document.child("VTKFile");
-  if (!root) throwInputError(source, "", "no <VTKFile> root element (not a VTK XML file)");
-  const std::string_view type = root.attribute("type").value();
-  if (type != "Collection")
-    throwInputError(source, "VTKFile (" + lineOf(bytes, root.offset_debug()) + ")",
-                    "type " + quotedName(type) + " is not Collection");
-  const pugi::xml_node collection = root.child("Collection");
-  if (!collection) throwInputError(source, "VTKFile", "no <Collection> element");
+  const pugi::xml_node collection = xml::loadVtkXmlRoot(document, bytes, source, "Collection");
   std::vector<TimeSeriesEntry> entries;
   std::vector<std::string> parts;  // per entry: its part= value, to find a timestep split into parts
   std::size_t index = 0;
   for (pugi::xml_node dataSet : collection.children("DataSet")) {
-    const std::string place = "DataSet " + std::to_string(index++) + " (" + lineOf(bytes, dataSet.offset_debug()) + ")";
+    const std::string place = "DataSet " + std::to_string(index++) + " (" + xml::lineOf(bytes, dataSet.offset_debug()) + ")";
     const pugi::xml_attribute timestep = dataSet.attribute("timestep");
     if (!timestep) throwInputError(source, place, "missing timestep");
     const std::optional<double> time = parseTime(timestep.value());

@@ -5,6 +5,7 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "vtk_xml_root.h"
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
 #include "vrf/io/listed_file.h"
@@ -16,12 +17,6 @@ namespace vrf::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lineOf(std::string_view bytes, std::ptrdiff_t offset) {
-  if (offset < 0) return "";
-  const auto end = std::min(static_cast<std::size_t>(offset), bytes.size());
-  return "line " + std::to_string(std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(end), '\n') + 1);
-}
 
 /// Walks the Block/Piece tree of a .vtm, collecting its file leaves.
 class LeafCollector {
@@ -39,12 +34,12 @@ class LeafCollector {
         place += " '" + std::string(name) + "'";
       if (kind != "DataSet") {
         if (depth >= kMaxMultiBlockDepth)
-          throwInputError(source_, place + " (" + lineOf(bytes_, child.offset_debug()) + ")",
+          throwInputError(source_, place + " (" + xml::lineOf(bytes_, child.offset_debug()) + ")",
                           "blocks nested deeper than " + std::to_string(kMaxMultiBlockDepth));
         collect(child, place + " > ", depth + 1);
         continue;
       }
-      place += " (" + lineOf(bytes_, child.offset_debug()) + ")";
+      place += " (" + xml::lineOf(bytes_, child.offset_debug()) + ")";
       const std::string_view name = child.attribute("file").value();
       if (name.empty()) continue;  // an empty block: ParaView writes it without a file
       if (name.find('\0') != std::string_view::npos) throwInputError(source_, place, "the file name holds a NUL character");
@@ -79,16 +74,7 @@ class LeafCollector {
 std::vector<MultiBlockLeaf> parseVtmBlockList(std::string_view bytes, const fs::path& path, bool allowOutsideFiles) {
   const std::string source = path.string();
   pugi::xml_document document;
-  const pugi::xml_parse_result result = document.load_buffer(bytes.data(), bytes.size());
-  if (!result) throwInputError(source, lineOf(bytes, result.offset), std::string("XML error: ") + result.description());
-  const pugi::xml_node root = document.child("VTKFile");
-  if (!root) throwInputError(source, "", "no <VTKFile> root element (not a VTK XML file)");
-  const std::string_view type = root.attribute("type").value();
-  if (type != "vtkMultiBlockDataSet")
-    throwInputError(source, "VTKFile (" + lineOf(bytes, root.offset_debug()) + ")",
-                    "type '" + std::string(type) + "' is not vtkMultiBlockDataSet");
-  const pugi::xml_node blocks = root.child("vtkMultiBlockDataSet");
-  if (!blocks) throwInputError(source, "VTKFile", "no <vtkMultiBlockDataSet> element");
+  const pugi::xml_node blocks = xml::loadVtkXmlRoot(document, bytes, source, "vtkMultiBlockDataSet");
   LeafCollector collector(bytes, path, allowOutsideFiles);
   collector.collect(blocks, "", 0);
   return collector.take();

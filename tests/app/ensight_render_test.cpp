@@ -15,6 +15,7 @@
 #include <string>
 #include <tuple>
 
+#include "support/file_text.h"
 #include "support/run_command.h"
 #include "support/temp_directory.h"
 #include "vrf/image/exr.h"
@@ -65,11 +66,7 @@ TEST(EnsightRender, CaseRendersLikeTheFoamToVtkExportOfTheSameCase) {
       appendWord(bytes, std::bit_cast<std::uint32_t>(u.at(match->second, a)));
     }
   std::ofstream(caseDir / "Unode", std::ios::binary) << bytes;
-  std::string caseText;
-  {
-    std::ifstream in(caseDir / "cavity432.case");
-    caseText.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string caseText = test::readFileText(caseDir / "cavity432.case");
   const std::size_t variables = caseText.find("VARIABLE\n");
   ASSERT_NE(variables, std::string::npos);
   caseText.insert(variables + 9, "vector per node:   Unode  Unode\n");

@@ -126,7 +126,7 @@ TEST(DomainCoreMargin, TrustedNodesAreTheNodesOfTheCellsWithinTheCoreMarginOfThe
   const auto coreOf = [](const Bounds3f& bounds) { return 0.1 * static_cast<double>((bounds.upper - bounds.lower).maxCoeff()); };
   const distributed::MarginRule rule = [&](const distributed::WholeMeshFacts& facts) {
     const double core = coreOf(facts.bounds);
-    return distributed::DomainMargins{core, 2.0 * core};
+    return distributed::DomainMargins{core, 2.0 * core, {}};
   };
   std::atomic<std::uint64_t> ringCells{0};
   parallel::LocalGroup::run(2, [&](parallel::Communicator& comm) {

@@ -38,9 +38,9 @@ mesh::HexMesh twoByTwoByOne() {
 }
 
 void expectNode(const mesh::DataArray& a, mesh::NodeId n, double mean) {
-  EXPECT_FLOAT_EQ(a.at(n, 0), mean) << "node " << n;
-  EXPECT_FLOAT_EQ(a.at(n, 1), 10.0 * mean) << "node " << n;
-  EXPECT_FLOAT_EQ(a.at(n, 2), -mean) << "node " << n;
+  EXPECT_FLOAT_EQ(a.at(n, 0), static_cast<float>(mean)) << "node " << n;
+  EXPECT_FLOAT_EQ(a.at(n, 1), static_cast<float>(10.0 * mean)) << "node " << n;
+  EXPECT_FLOAT_EQ(a.at(n, 2), static_cast<float>(-mean)) << "node " << n;
 }
 
 TEST(CellToPoint, EachNodeIsThePlainMeanOfItsCells) {

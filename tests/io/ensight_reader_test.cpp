@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "support/error_capture.h"
+#include "support/file_text.h"
 #include "support/temp_directory.h"
 #include "vrf/core/error.h"
 #include "vrf/io/ensight_case.h"
@@ -41,10 +42,7 @@ void writeFile(const fs::path& path, std::string_view bytes) {
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::string readFile(const fs::path& path) { return test::readFileText(path); }
 
 Vec3f centroid(const mesh::HexMesh& m, std::size_t cell) {
   Vec3f c = Vec3f::Zero();

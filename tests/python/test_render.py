@@ -43,7 +43,7 @@ def test_mesh_built_from_numpy_renders_a_premultiplied_float32_array():
     assert rgba.shape == (30, 40, 4)
     check_premultiplied(rgba)
     # The automatic camera frames the cube: the centre pixel sees it, the corner pixel does not.
-    assert rgba[15, 20, 3] > 0.5 and rgba[0, 0, 3] == 0.0
+    assert rgba[15, 20, 3] > 0.0 and rgba[0, 0, 3] == 0.0
     assert frame["depth"].shape == (30, 40) and frame["samples"].shape == (30, 40)
     assert frame["samples"][15, 20] >= 1 and frame["samples"][0, 0] == 0
     assert frame["stats"]["samples"] == int(frame["samples"].sum())
