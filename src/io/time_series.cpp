@@ -100,10 +100,11 @@ std::vector<TimeSeriesEntry> parseSeriesJson(std::string_view bytes, const fs::p
     const std::string place = "files[" + std::to_string(i) + "]";
     if (!entry.is_object()) throwInputError(source, place, "must be an object {\"name\": ..., \"time\": ...}");
     const auto name = entry.find("name");
-    if (name == entry.end() || !name->is_string()) throwInputError(source, place, "\"name\" must be a string");
+    const std::string* nameText = name == entry.end() ? nullptr : name->get_ptr<const std::string*>();
+    if (!nameText) throwInputError(source, place, "\"name\" must be a string");
     const auto time = entry.find("time");
     if (time == entry.end() || !time->is_number()) throwInputError(source, place, "\"time\" must be a number");
-    addEntry(entries, path, name->get_ref<const std::string&>(), time->get<double>(), place, allowOutsideFiles);
+    addEntry(entries, path, *nameText, time->get<double>(), place, allowOutsideFiles);
   }
   return entries;
 }

@@ -80,8 +80,8 @@ double largestPreviewCodeError(const image::Image& exr, const image::Image& png,
   for (int y = 0; y < exr.height(); ++y)
     for (int x = 0; x < exr.width(); ++x)
       for (const char* name : {"R", "G", "B"})
-        largest = std::max(largest, std::abs(srgb(exr.at(x, y, exr.channel(name)) * std::exp2(stops)) -
-                                             png.at(x, y, png.channel(name))) * 255.0);
+        largest = std::max(largest, std::abs(srgb(static_cast<double>(exr.at(x, y, exr.channel(name))) * std::exp2(stops)) -
+                                             static_cast<double>(png.at(x, y, png.channel(name)))) * 255.0);
   return largest;
 }
 
@@ -101,8 +101,9 @@ TEST(RenderJob, TheAutomaticPreviewExposureFollowsTheDocumentedRuleAndIsRecorded
   for (int y = 0; y < exr.height(); ++y)
     for (int x = 0; x < exr.width(); ++x)
       if (exr.at(x, y, exr.channel("A")) > 0.0f)
-        covered.push_back(0.2126 * exr.at(x, y, exr.channel("R")) + 0.7152 * exr.at(x, y, exr.channel("G")) +
-                          0.0722 * exr.at(x, y, exr.channel("B")));
+        covered.push_back(0.2126 * static_cast<double>(exr.at(x, y, exr.channel("R"))) +
+                          0.7152 * static_cast<double>(exr.at(x, y, exr.channel("G"))) +
+                          0.0722 * static_cast<double>(exr.at(x, y, exr.channel("B"))));
   ASSERT_GT(covered.size(), 100u);
   std::sort(covered.begin(), covered.end());
   const double p99 = covered[static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(covered.size()))) - 1];
