@@ -6,13 +6,16 @@
 #include "vrf/io/time_series.h"
 
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <string>
 
+#include "support/error_capture.h"
 #include "support/temp_directory.h"
 #include "vrf/core/error.h"
 #include "vrf/io/mesh_reader.h"
@@ -26,18 +29,7 @@ const fs::path kData = fs::path(VRF_TEST_SOURCE_DIR) / "data";
 void writeText(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 /// The message of the InputError `f` throws ("" and a test failure if it throws none).
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& error) {
-    const std::string message = error.what();
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-    return message;
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
+std::string errorOf(const std::function<void()>& body) { return test::oneLineInputErrorOf(body); }
 
 TEST(TimeSeries, ReadsTheParaViewPvdInTimeOrderWithItsFields) {
   const fs::path pvd = kData / "real/pvd/box_series.pvd";

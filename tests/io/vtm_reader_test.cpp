@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <string>
 
+#include "support/error_capture.h"
 #include "support/temp_directory.h"
 #include "vrf/core/error.h"
 #include "vrf/io/mesh_files.h"
@@ -29,18 +31,7 @@ std::string vtm(const std::string& blocks) {
          blocks + "</vtkMultiBlockDataSet>\n</VTKFile>\n";
 }
 
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& error) {
-    const std::string message = error.what();
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-    return message;
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
+std::string errorOf(const std::function<void()>& body) { return test::oneLineInputErrorOf(body); }
 
 TEST(VtmReader, ReadsFoamToVtkMultiblock) {
   // foamToVTK's cavity432: 4 x 3 x 2 hexahedra on 60 nodes (tests/data/openfoam/README.md).

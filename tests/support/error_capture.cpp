@@ -1,5 +1,7 @@
 #include "support/error_capture.h"
 
+#include <gtest/gtest.h>
+
 #include "vrf/core/error.h"
 
 namespace vrf::test {
@@ -11,6 +13,16 @@ std::string inputErrorOf(const std::function<void()>& body) {
     return error.what();
   }
   return std::string(kNoInputError);
+}
+
+std::string oneLineInputErrorOf(const std::function<void()>& body) {
+  const std::string message = inputErrorOf(body);
+  if (message == kNoInputError) {
+    ADD_FAILURE() << "expected an InputError";
+    return "";
+  }
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  return message;
 }
 
 }  // namespace vrf::test

@@ -14,4 +14,8 @@ inline constexpr std::string_view kNoInputError = "(no InputError)";
 /// exception propagates, so a test that expects a clean error fails on a crash-like throw.
 std::string inputErrorOf(const std::function<void()>& body);
 
+/// As inputErrorOf, and also a test failure unless the message is exactly one line; without an
+/// InputError, a test failure and "".
+std::string oneLineInputErrorOf(const std::function<void()>& body);
+
 }  // namespace vrf::test
