@@ -4,8 +4,10 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
+#include "number_list.h"
 #include "vrf/core/error.h"
 
 namespace vrf::io {
@@ -99,28 +101,14 @@ bool GridExtent::contains(const GridExtent& inner) const {
 }
 
 GridExtent parseGridExtent(std::string_view text, const std::string& source, const std::string& place) {
-  std::array<std::int64_t, 6> values{};
-  std::size_t count = 0;
-  std::size_t position = 0;
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
-  while (true) {
-    while (position < text.size() && space(text[position])) ++position;
-    if (position == text.size()) break;
-    std::size_t end = position;
-    while (end < text.size() && !space(text[end])) ++end;
-    std::int64_t value = 0;
-    const auto [stop, error] = std::from_chars(text.data() + position, text.data() + end, value);
-    if (error != std::errc() || stop != text.data() + end || count == 6 || value > kMaxExtentIndex ||
-        value < -kMaxExtentIndex)
-      throwInputError(source, place, "extent \"" + std::string(text.substr(0, 80)) + "\" is not six integers");
-    values[count++] = value;
-    position = end;
-  }
-  if (count != 6) throwInputError(source, place, "extent \"" + std::string(text.substr(0, 80)) + "\" is not six integers");
+  const std::optional<std::vector<std::int64_t>> values = parseNumberList<std::int64_t>(text, 6);
+  if (!values || std::any_of(values->begin(), values->end(),
+                             [](std::int64_t v) { return v > kMaxExtentIndex || v < -kMaxExtentIndex; }))
+    throwInputError(source, place, "extent \"" + std::string(text.substr(0, 80)) + "\" is not six integers");
   GridExtent extent;
   for (std::size_t a = 0; a < 3; ++a) {
-    extent.lo[a] = values[2 * a];
-    extent.hi[a] = values[2 * a + 1];
+    extent.lo[a] = (*values)[2 * a];
+    extent.hi[a] = (*values)[2 * a + 1];
     if (extent.hi[a] < extent.lo[a])
       throwInputError(source, place, "extent \"" + std::string(text) + "\" ends before it starts along " + axisName(a));
   }

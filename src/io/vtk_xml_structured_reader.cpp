@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base64.h"
+#include "number_list.h"
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
 #include "vrf/io/mesh_reader.h"
@@ -49,27 +50,6 @@ const KindNames* kindOfParallelType(std::string_view type) {
   for (const KindNames& names : kKinds)
     if (type == names.parallelType) return &names;
   return nullptr;
-}
-
-/// Parses `count` whitespace-separated finite numbers; nullopt if the text holds anything else.
-std::optional<std::vector<double>> parseNumbers(std::string_view text, std::size_t count) {
-  std::vector<double> values;
-  std::size_t position = 0;
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
-  while (true) {
-    while (position < text.size() && space(text[position])) ++position;
-    if (position == text.size()) break;
-    std::size_t end = position;
-    while (end < text.size() && !space(text[end])) ++end;
-    double value = 0.0;
-    const auto [stop, error] = std::from_chars(text.data() + position, text.data() + end, value);
-    if (error != std::errc() || stop != text.data() + end || !std::isfinite(value) || values.size() == count)
-      return std::nullopt;
-    values.push_back(value);
-    position = end;
-  }
-  if (values.size() != count) return std::nullopt;
-  return values;
 }
 
 /// Where ImageData puts node (i, j, k): Origin + Direction (Spacing * (i, j, k)).
@@ -129,7 +109,7 @@ class StructuredXmlParser : private xml::VtkXmlFile {
     const auto vector = [&](const char* name, std::size_t count) -> std::optional<std::vector<double>> {
       const pugi::xml_attribute attribute = grid.attribute(name);
       if (!attribute) return std::nullopt;
-      std::optional<std::vector<double>> values = parseNumbers(attribute.value(), count);
+      std::optional<std::vector<double>> values = parseNumberList<double>(attribute.value(), count);
       if (!values)
         fail(grid, std::string(name) + " \"" + std::string(attribute.value()).substr(0, 80) + "\" is not " +
                        std::to_string(count) + " finite numbers");
