@@ -3,16 +3,22 @@
 # rebuild every module's tests under AddressSanitizer + UBSan and run them; run the threaded
 # ones under ThreadSanitizer;
 # build the libFuzzer targets (clang) and run each for a bounded time over the malformed corpus.
-# Usage: tools/test.sh [--quick]   (--quick: the Release tests only)
+# Usage: tools/test.sh [--quick | --fuzz]
+#   --quick: the Release tests only
+#   --fuzz:  the fuzzing stage only (FUZZ_SECONDS per target, FUZZ_SEED, FUZZ_TARGETS="a_fuzz b_fuzz")
 set -euo pipefail
 cd "$(dirname "$0")/.."
-quick=0
-[ "${1:-}" = "--quick" ] && quick=1
+stage=${1:-all}
+case "$stage" in
+  all | --quick | --fuzz) ;;
+  *) echo "usage: tools/test.sh [--quick | --fuzz]"; exit 2 ;;
+esac
 
+if [ "$stage" != --fuzz ]; then
 tools/setup.sh release
 ctest --preset release
 
-[ "$quick" -eq 1 ] && exit 0
+[ "$stage" = --quick ] && exit 0
 
 # Sanitizers: every module's tests (readers, the malformed-file corpus, the CLI on every corpus
 # file, the scene and camera-file parsers, the image codecs, the geometry kernels, the field,
@@ -67,15 +73,24 @@ for t in "${tsan_tests[@]}"; do
 done
 unset TSAN_OPTIONS
 echo "tsan: the canary's race reported; ${#tsan_tests[@]} test programs race-free"
+fi
 
 # Fuzzing: each target runs for FUZZ_SECONDS over a copy of its seeds. A copy that fails stops
 # the run (a silent `|| true` once fuzzed an empty corpus), and every target must execute at
 # least FUZZ_MIN_EXECUTIONS inputs: a target that starts and ends at once has tested nothing.
+# The mutation sequence starts from a fixed FUZZ_SEED, so that a gate run walks a prefix of the
+# path a longer run with the same seed has already walked (a finding is then reproducible from
+# the seed, and CI is not a lottery); exploration with other seeds is `--fuzz` with FUZZ_SEED set.
 cmake --preset fuzz >/dev/null
 fuzz_targets=()
-for f in tests/fuzz/*_fuzz.cpp; do fuzz_targets+=("$(basename "$f" .cpp)"); done
+if [ -n "${FUZZ_TARGETS:-}" ]; then
+  read -r -a fuzz_targets <<< "$FUZZ_TARGETS"
+else
+  for f in tests/fuzz/*_fuzz.cpp; do fuzz_targets+=("$(basename "$f" .cpp)"); done
+fi
 cmake --build --preset fuzz -j "$(nproc)" --target "${fuzz_targets[@]}"
 seconds=${FUZZ_SECONDS:-30}
+fuzz_seed=${FUZZ_SEED:-1}
 min_executions=${FUZZ_MIN_EXECUTIONS:-1000}
 seeds=$(mktemp -d)
 trap 'rm -rf "$seeds"' EXIT
@@ -106,8 +121,9 @@ for target in "${fuzz_targets[@]}"; do
   esac
   if [ -z "$(ls -A "$work")" ]; then echo "fuzz: $target has no seeds"; exit 1; fi
   echo "fuzz: $target for ${seconds}s from $(ls "$work" | wc -l) seeds"
-  "build/fuzz/tests/$target" -max_total_time="$seconds" -max_len=65536 -print_final_stats=1 "$work" \
-    > "build/fuzz/$target.log" 2>&1 || { tail -50 "build/fuzz/$target.log"; echo "fuzz: $target FAILED"; exit 1; }
+  "build/fuzz/tests/$target" -seed="$fuzz_seed" -max_total_time="$seconds" -max_len=65536 -print_final_stats=1 \
+    -artifact_prefix="build/fuzz/$target-" "$work" \
+    > "build/fuzz/$target.log" 2>&1 || { tail -50 "build/fuzz/$target.log"; echo "fuzz: $target FAILED (seed $fuzz_seed)"; exit 1; }
   executions=$(sed -n 's/^stat::number_of_executed_units: *\([0-9]*\).*/\1/p' "build/fuzz/$target.log" | tail -1)
   echo "fuzz: $target executed ${executions:-0} inputs"
   # The EXR seeds are whole 64 x 64 float frames whose decode under ASan takes tens of

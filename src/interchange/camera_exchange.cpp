@@ -134,12 +134,14 @@ VisItView3D visItFromXml(std::string_view text, std::string_view source) {
   const pugi::xml_node object = doc.select_node("//Object[@name='View3DAttributes']").node();
   if (!object) throwInputError(source, "", "no <Object name=\"View3DAttributes\"> element");
   VisItView3D v;
+  // How a field is read follows the member it sets, never the file's `type` attribute: a file that
+  // calls a vector field "bool" must not yield one number where three are read.
   const auto field = [&](const char* name, std::size_t n, const std::function<void(const std::vector<double>&)>& set) {
     const pugi::xml_node node = object.find_child_by_attribute("Field", "name", name);
     if (!node) return;  // VisIt omits fields that have their default value
     const std::string place = std::string("View3DAttributes.") + name;
     const std::string_view content = node.child_value();
-    if (std::string_view(node.attribute("type").value()) == "bool") {
+    if (n == 0) {  // a flag: VisIt writes true or false
       const std::string word(content.substr(0, content.find_last_not_of(" \t\r\n") + 1));
       const std::string trimmed = word.substr(std::min(word.size(), word.find_first_not_of(" \t\r\n")));
       if (trimmed != "true" && trimmed != "false")
@@ -160,7 +162,7 @@ VisItView3D visItFromXml(std::string_view text, std::string_view source) {
                             field(f.name, 1, [&](const std::vector<double>& x) { v.*m = x[0]; });
                           },
                           [&](bool VisItView3D::*m) {
-                            field(f.name, 1, [&](const std::vector<double>& x) { v.*m = x[0] != 0.0; });
+                            field(f.name, 0, [&](const std::vector<double>& x) { v.*m = x[0] != 0.0; });
                           }},
                f.member);
   return v;

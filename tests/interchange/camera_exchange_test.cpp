@@ -250,6 +250,14 @@ TEST(CameraExchange, ReadsTheViewOfAVisItSession) {
                 .find("View3DAttributes.focus"),
             std::string::npos);
   EXPECT_NE(fails("<Object name=\"View3DAttributes\">").find("XML"), std::string::npos);
+  // The member decides how a field reads (found by camera_file_fuzz): a vector field the file
+  // calls "bool" still needs three numbers, and a flag still needs true or false.
+  EXPECT_NE(fails(R"(<Object name="View3DAttributes"><Field name="focus" type="bool">true</Field></Object>)")
+                .find("View3DAttributes.focus"),
+            std::string::npos);
+  EXPECT_NE(fails(R"(<Object name="View3DAttributes"><Field name="perspective" type="double">1</Field></Object>)")
+                .find("expected true or false"),
+            std::string::npos);
 }
 
 TEST(CameraExchange, ReadsParaViewJsonAndPvcc) {
