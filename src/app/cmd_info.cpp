@@ -22,6 +22,7 @@
 #include "vrf/interchange/camera_exchange.h"
 #include "vrf/io/mesh_reader.h"
 #include "vrf/mesh/cell_statistics.h"
+#include "vrf/render/framing_points.h"
 #include "vrf/render/render_job.h"
 #include "vrf/render/scene.h"
 
@@ -147,7 +148,8 @@ nlohmann::json describeRender(const mesh::HexMesh& mesh, const std::string& file
   // An empty mesh has nothing to frame: no automatic camera.
   const bool framed = !scene.camera.automatic || !mesh.bounds().empty();
   const nlohmann::json camera =
-      framed ? nlohmann::json::parse(interchange::vrfCameraJson(render::resolveCamera(scene, mesh.bounds())))
+      framed ? nlohmann::json::parse(interchange::vrfCameraJson(render::resolveCamera(
+                   scene, mesh.bounds(), render::framingPoints(render::framingOccupancy(mesh.points, mesh.bounds())))))
              : nlohmann::json(nullptr);
   // The velocity a render would read, by the renderer's own rule (field/velocity_array.h); when
   // there is none, or two candidates, the render's message instead.

@@ -42,8 +42,8 @@ CameraDesc fitBounds(const Bounds3f& bounds, const FramingView& view) {
   double deepest = 0.0;                  // Largest corner offset toward the camera.
   for (const double angle : angles) {
     const Eigen::AngleAxisd turn(-radians(angle), axis);
-    for (const Vec3d& corner : centredCorners(bounds, centre)) {
-      const Vec3d c = turn * corner;
+    const auto fit = [&](const Vec3d& offset) {
+      const Vec3d c = turn * offset;
       const double r = std::abs(c.dot(right)), u = std::abs(c.dot(up)), d = c.dot(forward);
       halfRight = std::max(halfRight, r);
       halfUp = std::max(halfUp, u);
@@ -51,6 +51,11 @@ CameraDesc fitBounds(const Bounds3f& bounds, const FramingView& view) {
       // The corner projects to r / (distance + d) / (aspect tan) across and u / (distance + d) / tan
       // up; each must stay within the fraction.
       distance = std::max({distance, r / (fraction * view.aspect * tanHalf) - d, u / (fraction * tanHalf) - d});
+    };
+    if (view.hullPoints.empty()) {
+      for (const Vec3d& corner : centredCorners(bounds, centre)) fit(corner);
+    } else {
+      for (const Vec3d& point : view.hullPoints) fit(point - centre);
     }
   }
 

@@ -25,7 +25,7 @@ MeshFrames::MeshFrames(const mesh::HexMesh& mesh, const SceneDesc& scene, const 
   checkWorkBudget(parameters, field_, scene_.image.width, scene_.image.height);
   traversal_ = accel::makeCellTraversal(mesh, scene_.sampling.traversal);
   renderer_.emplace(field_, *traversal_, parameters);
-  baseCamera_ = resolveCamera(scene_, field_.bounds);
+  baseCamera_ = resolveCamera(scene_, field_.bounds, field_.framingPoints);
 }
 
 int MeshFrames::frameCount() const { return std::max(1, scene_.frames.orbitFrames); }

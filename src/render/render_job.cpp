@@ -234,7 +234,7 @@ void writeFrame(const image::Image& img, RunOutputs& outputs, std::size_t slot, 
 
 }  // namespace
 
-CameraDesc resolveCamera(const SceneDesc& scene, const Bounds3f& bounds) {
+CameraDesc resolveCamera(const SceneDesc& scene, const Bounds3f& bounds, std::span<const Vec3d> hullPoints) {
   if (!scene.camera.automatic) return scene.camera.desc;
   const CameraDesc& given = scene.camera.desc;
   FramingView view;
@@ -251,6 +251,7 @@ CameraDesc resolveCamera(const SceneDesc& scene, const Bounds3f& bounds) {
   for (int frame = 0; frame < orbitFrames && orbitFrames > 1; ++frame)
     orbitDegrees.push_back(scene.frames.orbitDegrees * frame / orbitFrames);
   view.orbitDegrees = orbitDegrees;
+  view.hullPoints = hullPoints;
   return fitBounds(bounds, view);
 }
 
@@ -379,7 +380,7 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       frameSource->adaptParameters(parameters);
       if (traversal) renderer.emplace(*field, *traversal, parameters, frameSource->sampleRegion());
       report.times.pipeline += secondsSince(start);
-      if (!baseCamera) baseCamera = resolveCamera(scene, field->bounds);
+      if (!baseCamera) baseCamera = resolveCamera(scene, field->bounds, field->framingPoints);
     }
 
     const CameraDesc cameraDesc = frameCamera(scene, *baseCamera, frame);

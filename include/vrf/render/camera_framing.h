@@ -2,8 +2,9 @@
 /// \file The automatic camera's framing: how far from the mesh bounds the camera stands
 /// (perspective) or how large its parallel scale is (orthographic) so that the box fills a set
 /// fraction of the image in its limiting dimension. ParaView's "reset camera" fits the bounding
-/// sphere, which leaves a box seen side-on at well under half the image; this fits the box's
-/// eight corners as the camera projects them.
+/// sphere, which leaves a box seen side-on at well under half the image; this fits the points
+/// the mesh lies within the convex hull of (render/framing_points.h), or the box's eight corners,
+/// as the camera projects them.
 
 #include <span>
 
@@ -27,10 +28,12 @@ struct FramingView {
   /// Orbit angles (degrees, about view-up through the focal point) the camera will also be
   /// turned to: the framing holds for every one of them. Empty: the given view only.
   std::span<const double> orbitDegrees;
+  /// Points whose convex hull holds the mesh (framingPoints()); empty: the corners of the bounds.
+  std::span<const Vec3d> hullPoints;
 };
 
 /// A camera looking along `view.viewDirection` at the centre of `bounds` with every projected
-/// corner within `view.fraction` of the image's half-extents from the centre, and one corner at
+/// hull point (or corner) `view.fraction` of the image's half-extents from the centre, and one corner at
 /// that fraction in the limiting dimension. Perspective: the distance is the smallest that
 /// satisfies every corner (at least clear of the box); orthographic: the parallel scale, the
 /// camera standing outside the bounding sphere. The parallel scale is set in both cases (what

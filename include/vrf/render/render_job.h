@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -50,8 +51,10 @@ struct RenderReport {
   std::vector<std::uint64_t> compositeBytesSent; ///< Per rank: binary swap and gather, all frames.
 };
 
-/// The camera the scene asks for, framing `bounds` when the scene gives no position.
-CameraDesc resolveCamera(const SceneDesc& scene, const Bounds3f& bounds);
+/// The camera the scene asks for, framing the mesh when the scene gives no position: the mesh lies
+/// in `bounds` and within the convex hull of `hullPoints` (PreparedField::framingPoints; empty:
+/// the bounds' corners).
+CameraDesc resolveCamera(const SceneDesc& scene, const Bounds3f& bounds, std::span<const Vec3d> hullPoints);
 
 /// The EXR path of frame `index` of `count` ("out.exr" -> "out_0003.exr" when count > 1).
 std::filesystem::path framePath(const std::filesystem::path& output, int index, int count);
