@@ -10,7 +10,7 @@ packages=(
   libopenmpi-dev openmpi-bin libpugixml-dev nlohmann-json3-dev libcli11-dev
   libpng-dev libtiff-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
   libexodusii-dev libnetcdf-dev libcgns-dev
-  python3 python3-matplotlib
+  python3 python3-matplotlib ffmpeg
   pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
