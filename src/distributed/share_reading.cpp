@@ -55,7 +55,7 @@ Share readShare(const ShareSource& input, int rank, int size) {
   if (io::isPartitionedMeshPath(input.file)) return readPieces(input.file, input.validation, rank, size);
   Share share;
   share.source = input.file.string();
-  io::LoadedMesh loaded = io::readMesh(input.file, {input.validation});
+  io::LoadedMesh loaded = io::readMesh(input.file, {input.validation, io::defaultReadLimits(), input.timeStep});
   // Every rank read the same file: one of them reports its warnings.
   if (rank == 0) share.warnings = std::move(loaded.warnings);
   const auto [first, last] = shareRange(loaded.mesh.cellCount(), rank, size);

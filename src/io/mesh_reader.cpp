@@ -62,6 +62,7 @@ bool isCgnsPath(const std::filesystem::path& path) { return lowerExtension(path)
 std::vector<double> meshTimeValues(const std::filesystem::path& path) {
   if (isExodusPath(path)) return exodusTimeValues(path);
   if (isCgnsPath(path)) return cgnsTimeValues(path);
+  if (lowerExtension(path) == ".case") return listEnsightSteps(path);
   return {};
 }
 

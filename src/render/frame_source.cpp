@@ -38,8 +38,9 @@ mesh::HexMesh loadInput(const SceneDesc& scene, const RenderJobOptions& options,
 /// Loads timestep file `path` into `mesh`: only its point and cell data when `mesh` already holds
 /// the same geometry (returns false), else the whole mesh (returns true). A new geometry after
 /// the first is an error unless the options let timesteps change the mesh (a time series).
-bool loadTimestep(mesh::HexMesh& mesh, bool first, const fs::path& path, const RenderJobOptions& options) {
-  io::LoadedMesh next = io::readMesh(path, {options.validation});
+bool loadTimestep(mesh::HexMesh& mesh, bool first, const fs::path& path, std::size_t storedStep,
+                  const RenderJobOptions& options) {
+  io::LoadedMesh next = io::readMesh(path, {options.validation, io::defaultReadLimits(), storedStep});
   printWarnings(next.warnings, options);
   const bool sameGeometry = !first && next.mesh.nodeCount() == mesh.nodeCount() &&
                             next.mesh.cellCount() == mesh.cellCount() && next.mesh.cells == mesh.cells &&
@@ -61,18 +62,21 @@ class SerialFrameSource final : public FrameSource {
  public:
   SerialFrameSource(const SceneDesc& scene, const RenderJobOptions& options) : scene_(scene), options_(options) {}
 
-  bool load(int timestep) override {
-    if (timestep < 0) {
+  bool load(int timestep, std::size_t storedStep) override {
+    if (timestep < 0 && storedStep == 0) {
       mesh_ = loadInput(scene_, options_, source_);
       if (mesh_.cells.empty()) throwInputError(source_, "cells", "the mesh has no cells to render");
       convertCellData();
       loaded_ = true;
       return true;
     }
-    const fs::path path =
-        resolveInputPath(options_.sceneDirectory, scene_.input.timesteps[static_cast<std::size_t>(timestep)]);
+    // A later stored step of the input file is read like a timestep file: the mesh kept when
+    // its geometry is the same.
+    const fs::path path = resolveInputPath(
+        options_.sceneDirectory,
+        timestep < 0 ? scene_.input.file : scene_.input.timesteps[static_cast<std::size_t>(timestep)]);
     // A frame selection may start past the input file: then this timestep is the first mesh.
-    const bool changed = loadTimestep(mesh_, !loaded_, path, options_);
+    const bool changed = loadTimestep(mesh_, !loaded_, path, storedStep, options_);
     loaded_ = true;
     source_ = path.string();
     convertCellData();
@@ -122,8 +126,9 @@ class DistributedFrameSource final : public FrameSource {
   DistributedFrameSource(const SceneDesc& scene, const RenderJobOptions& options, parallel::Communicator& comm)
       : scene_(scene), options_(options), comm_(comm) {}
 
-  bool load(int timestep) override {
+  bool load(int timestep, std::size_t storedStep) override {
     distributed::ShareSource input;
+    input.timeStep = storedStep;
     const std::string& file =
         timestep >= 0 ? scene_.input.timesteps[static_cast<std::size_t>(timestep)] : scene_.input.file;
     if (timestep < 0 && !scene_.input.generator.empty()) {

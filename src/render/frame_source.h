@@ -24,9 +24,10 @@ class FrameSource {
  public:
   virtual ~FrameSource() = default;
 
-  /// Loads the input (timestep < 0) or the file of timestep `timestep`. Returns whether the
+  /// Loads the input (timestep < 0) or the file of timestep `timestep`, at the file's stored
+  /// time step `storedStep` (EnSight, Exodus II, CGNS; 0 for other formats). Returns whether the
   /// geometry changed (a timestep that shares the mesh replaces only its point data).
-  virtual bool load(int timestep) = 0;
+  virtual bool load(int timestep, std::size_t storedStep) = 0;
 
   /// What load() produced: this process's mesh and the name of its input.
   const mesh::HexMesh& mesh() const { return mesh_; }

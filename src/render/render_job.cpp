@@ -33,6 +33,7 @@
 #include "vrf/render/frame_selection.h"
 #include "vrf/render/scene_input.h"
 #include "vrf/render/series_input.h"
+#include "vrf/render/stored_steps.h"
 #include "vrf/render/work_budget.h"
 
 namespace vrf::render {
@@ -319,6 +320,10 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
     options.inputPaths.push_back(series->collection);
     options.timestepsMayChangeMesh = true;
   }
+  // So does one file storing several time steps (stored_steps.h): frame k reads its k-th step.
+  const std::optional<StoredStepsInput> stored =
+      series ? std::nullopt : findStoredSteps(scene, options.sceneDirectory);
+  if (stored) options.timestepsMayChangeMesh = stored->meshMayChange;
   ThreadLimit limit(scene.threads);
   // Everything that differs between one process and one rank of many lives behind this.
   const std::unique_ptr<FrameSource> frameSource = makeFrameSource(scene, options, comm);
@@ -329,7 +334,8 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
   checkJob(scene, report.ranks);
 
   const int orbitFrames = std::max(1, scene.frames.orbitFrames);
-  const int timestepFrames = 1 + static_cast<int>(scene.input.timesteps.size());
+  const int timestepFrames =
+      stored ? static_cast<int>(stored->steps.size()) : 1 + static_cast<int>(scene.input.timesteps.size());
   const int frameCount = std::max(orbitFrames, timestepFrames);
   const std::vector<int> frames =
       scene.frames.select.empty()
@@ -339,6 +345,7 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
   const int selectedCount = static_cast<int>(frames.size());
   RunOutputs outputs;
   planOutputs(outputs, scene, options, frameCount, frames);
+  if (stored) checkStoredSteps(*stored, frames);
   int framesWritten = 0;
 
   std::unique_ptr<accel::CellTraversal> traversal;
@@ -356,8 +363,11 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       auto start = Clock::now();
       renderer.reset();
       field.reset();
-      // Frame f of a timestep sequence is timestep f - 1 (-1: the input file); an orbit has one input.
-      const bool geometryChanged = frameSource->load(timestepFrames > 1 ? frame - 1 : -1);
+      // Frame f of a timestep sequence is timestep f - 1 (-1: the input file), of stored steps the
+      // input file's step stored->steps[f]; an orbit has one input.
+      const auto f = static_cast<std::size_t>(frame);
+      const bool geometryChanged = stored ? frameSource->load(-1, stored->steps[f])
+                                          : frameSource->load(timestepFrames > 1 ? frame - 1 : -1, 0);
       const mesh::HexMesh& mesh = frameSource->mesh();
       report.times.load += secondsSince(start);
       report.cells = frameSource->globalCells();
@@ -407,7 +417,10 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
 
     if (writer) {
       start = Clock::now();
-      const std::string timeText = series ? roundTripText(series->times[static_cast<std::size_t>(frame)]) : std::string();
+      const auto f = static_cast<std::size_t>(frame);
+      const std::string timeText = series   ? roundTripText(series->times[f])
+                                   : stored ? roundTripText(stored->times[f])
+                                            : std::string();
       if (!exposure) exposure = previewExposure(scene, img);
       writeFrame(img, outputs, slot, scene, cameraDesc, timeText, *exposure);
       report.exrFiles.push_back(outputs.plan.outputPath(outputs.exr[slot]));

@@ -26,6 +26,7 @@ struct ShareSource {
   std::optional<gen::GenerateOptions> generator;  ///< Set: generate the mesh.
   std::filesystem::path file;                     ///< Else: the .vtk/.vtu/.pvtu to read (resolved).
   mesh::ValidationPolicy validation = mesh::ValidationPolicy::Error;
+  std::size_t timeStep = 0;  ///< The file's stored time step to read (io::ReadOptions::timeStep).
 };
 
 /// What one rank read or generated.

@@ -16,7 +16,7 @@ struct ReadOptions {
   mesh::ValidationPolicy validation = mesh::ValidationPolicy::Error;
   /// Memory budget and piece confinement; by default the process-wide ones the command line set.
   ReadLimits limits = defaultReadLimits();
-  /// Exodus II and CGNS: the stored time step to read (0-based; meshTimeValues() lists them).
+  /// EnSight Gold, Exodus II and CGNS: the stored time step to read (0-based; meshTimeValues() lists them).
   std::size_t timeStep = 0;
 };
 
@@ -39,7 +39,8 @@ bool isExodusPath(const std::filesystem::path& path);
 bool isCgnsPath(const std::filesystem::path& path);
 
 /// The time values an Exodus II or CGNS file stores, in step order; empty for other formats and
-/// for files without time steps. InputError as the readers for a bad file.
+/// for files without time steps. An EnSight Gold case: the time of each step (listEnsightSteps;
+/// one 0 for a static case). InputError as the readers for a bad file.
 std::vector<double> meshTimeValues(const std::filesystem::path& path);
 
 /// The extension of `path`, lower-cased (".vtu"): how the readers tell the formats apart.
