@@ -114,3 +114,7 @@ if(VRF_SANITIZE STREQUAL "thread")
   add_executable(tsan_race_canary tsan/race_canary.cpp)
   target_link_libraries(tsan_race_canary PRIVATE vrf::core)
 endif()
+
+# Multi-step Exodus II and CGNS fixtures are written by the formats' own libraries (tests/fixtures).
+target_sources(stored_steps_render_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/stored_step_files.cpp)
+target_link_libraries(stored_steps_render_test PRIVATE vrf_exodusii vrf_cgns)

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -167,6 +168,15 @@ nlohmann::json describeRender(const mesh::HexMesh& mesh, const std::string& file
           {"default_unit_distance", 2.0 * step}};
 }
 
+/// The time steps a file stores (EnSight Gold, Exodus II, CGNS), which `vrf render` renders one
+/// frame each when there are two or more: {count, values} in step order; null for other formats.
+nlohmann::json describeTimeSteps(const std::string& file) {
+  const std::filesystem::path path(file);
+  if (io::lowerExtension(path) != ".case" && !io::isExodusPath(path) && !io::isCgnsPath(path)) return nullptr;
+  const std::vector<double> times = io::meshTimeValues(path);
+  return {{"count", times.size()}, {"values", times}};
+}
+
 std::string formatRange(const nlohmann::json& range) {
   if (range.is_null()) return "(no finite values)";
   char text[96];
@@ -210,6 +220,15 @@ void printText(const nlohmann::json& info) {
                 info["camera_automatic"].get<bool>() ? "automatic" : "scene", c["position"][0].get<double>(),
                 c["position"][1].get<double>(), c["position"][2].get<double>(), c["focal_point"][0].get<double>(),
                 c["focal_point"][1].get<double>(), c["focal_point"][2].get<double>());
+  if (const auto& steps = info["time_steps"]; !steps.is_null() && steps["count"].get<std::size_t>() > 0) {
+    std::cout << "  time steps: " << steps["count"] << " (";
+    for (std::size_t i = 0; i < steps["values"].size(); ++i) {
+      std::printf("%s%.9g", i > 0 ? ", " : "", steps["values"][i].get<double>());
+      std::fflush(stdout);
+    }
+    std::cout << ")" << (steps["count"].get<std::size_t>() > 1 ? "; vrf render renders one frame per step" : "")
+              << "\n";
+  }
   std::printf("  default step: %.9g\n", info["default_step"].get<double>());
   std::printf("  memory: %.1f MiB (%.1f bytes/cell)\n",
               info["memory_bytes"].get<double>() / (1024.0 * 1024.0), info["bytes_per_cell"].get<double>());
@@ -238,6 +257,7 @@ void registerInfoCommand(CLI::App& app) {
     io::LoadedMesh loaded = io::readMesh(options->file, {mesh::ValidationPolicy::Warn});
     nlohmann::json info = describe(loaded, options->file);
     info.update(describeRender(loaded.mesh, options->file, options->scene));
+    info["time_steps"] = describeTimeSteps(options->file);
     const std::uint64_t budget = io::defaultReadLimits().memoryBudgetBytes;
     info["memory_budget_bytes"] = budget;
     if (options->json) {

@@ -2,7 +2,8 @@
 // foamToVTK. foamToEnsight writes the velocity per element only; until vrf renders cell data, the
 // test adds the foamToVTK point velocity to a copy of the case as a `vector per node` variable
 // (C Binary, in the geometry's node order, matched by exact coordinates), so both renders get the
-// same field on the same mesh: the images must agree to float round-off.
+// same field on the same mesh: the images must agree to float round-off. The case has three
+// time steps, so the render is a sequence; its first frame is the one foamToVTK's step 0 gives.
 
 #include <gtest/gtest.h>
 
@@ -86,13 +87,14 @@ TEST(EnsightRender, CaseRendersLikeTheFoamToVtkExportOfTheSameCase) {
   ASSERT_EQ(reference.exitCode, 0) << reference.err;
 
   const auto compared =
-      runVrf({"compare", (dir / "ensight.exr").string(), (dir / "vtk.exr").string(), "--space", "linear", "--json"});
+      runVrf({"compare", (dir / "ensight_0000.exr").string(), (dir / "vtk.exr").string(), "--space", "linear", "--json"});
   ASSERT_EQ(compared.exitCode, 0) << compared.err;
   const nlohmann::json metrics = nlohmann::json::parse(compared.out);
   // The same mesh and field, so the same image up to the order of float sums.
   EXPECT_LE(metrics.at("max_abs_difference").get<double>(), 1e-5) << compared.out;
   // ... and not two empty frames: the box covers the middle of the automatic view.
-  const image::Image frame = image::readExr(dir / "ensight.exr");
+  const image::Image frame = image::readExr(dir / "ensight_0000.exr");
+  EXPECT_TRUE(std::filesystem::exists(dir / "ensight_0002.exr"));
   EXPECT_GT(frame.at(frame.width() / 2, frame.height() / 2, 3), 0.1f);
 
   // The notes reach stderr without --quiet.
