@@ -112,7 +112,8 @@ void registerRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "Render a scene to OpenEXR (+ PNG preview)");
   cmd->add_option("scene", options->scene, "Scene file (JSON; schema in docs/scene.md)");
   cmd->add_option("--input", options->input,
-                  "Mesh file (.vtk/.vtu/.pvtu/.vtm) or time series (.pvd, .vtk.series, .vtu.series, .vtm.series); "
+                  "Mesh file (.vtk/.vtu/.pvtu/.vtm, .case, .exo, .cgns, ...) or time series (.pvd, .vtk.series, "
+                  ".vtu.series, .vtm.series); a file storing several time steps renders one frame per step; "
                   "replaces the scene's input");
   cmd->add_option("--frames", options->frames,
                   "Render only frames A:B[:S] of the sequence (Python slice: B exclusive, negative from the end; "
