@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "fixtures/stored_step_files.h"
+#include "support/file_text.h"
 #include "support/run_command.h"
 #include "support/temp_directory.h"
 #include "vrf/image/exr.h"
@@ -52,13 +53,20 @@ std::vector<std::string> renderArgs(const fs::path& input, const fs::path& outpu
 }
 
 /// Step `step` of `path` read through the reader's API and rendered alone, with the scene
-/// `vrf render --input path` builds from renderArgs' keys.
-image::Image renderStepAlone(const fs::path& path, std::size_t step) {
+/// `vrf render --input path` builds from renderArgs' keys; seen through the camera recorded in
+/// `cameraOf`'s header when given (a sequence keeps its first frame's camera).
+image::Image renderStepAlone(const fs::path& path, std::size_t step, const fs::path& cameraOf = {}) {
   const io::LoadedMesh loaded =
       io::readMesh(path, io::ReadOptions{mesh::ValidationPolicy::Error, io::defaultReadLimits(), step});
-  const render::SceneDesc scene =
-      render::parseScene(nlohmann::json{{"input", path.string()}}.dump(), "test",
-                         {"image.width=" + std::to_string(kWidth), "image.height=" + std::to_string(kHeight)});
+  std::vector<std::string> overrides{"image.width=" + std::to_string(kWidth), "image.height=" + std::to_string(kHeight)};
+  if (!cameraOf.empty()) {
+    image::ExrAttributes attributes;
+    image::readExr(cameraOf, &attributes);
+    const nlohmann::json camera = nlohmann::json::parse(attributes.at("vrf/camera"));
+    for (const auto& [key, value] : camera.items())
+      overrides.push_back("camera." + key + "=" + value.dump());
+  }
+  const render::SceneDesc scene = render::parseScene(nlohmann::json{{"input", path.string()}}.dump(), "test", overrides);
   const render::MeshFrames frames(loaded.mesh, scene, path.string());
   render::FrameStats stats;
   return frames.render(0, stats);
@@ -235,6 +243,54 @@ TEST(StoredStepsRender, AnOrbitOrTimestepFilesWithStoredStepsAreRefused) {
   EXPECT_EQ(timesteps.exitCode, 1);
   EXPECT_EQ(timesteps.err, "vrf: error: scene: input.timesteps: cannot be combined with an input that stores time "
                            "steps (" + (dir / "box.exo").string() + " has 4)\n");
+}
+
+TEST(StoredStepsRender, AnEnsightGeometryOnTheTimeSetRebuildsTheTraversalWhenItChanges) {
+  test::TemporaryDirectory dir("stored-steps-moving");
+  const fs::path casePath = test::writeEnsightSteps(dir.path(), kTimes);
+  // Geometry files geo.0001 ... geo.0007: the first three the fixture's, the last with node 1
+  // moved from x = 0 to x = -0.1 (a valid hexahedron still).
+  const std::string geometry = test::readFileText(dir / "box.geo");
+  for (const char* number : {"0001", "0003", "0005"}) fs::copy_file(dir / "box.geo", dir / ("geo." + std::string(number)));
+  const std::size_t count = geometry.find("coordinates\n");
+  ASSERT_NE(count, std::string::npos);
+  const std::size_t firstX = geometry.find('\n', count + 12) + 1;
+  ASSERT_EQ(geometry.substr(firstX, 13), " 0.00000e+00\n");
+  std::ofstream(dir / "geo.0007", std::ios::binary) << geometry.substr(0, firstX) + "-1.00000e-01" + geometry.substr(firstX + 12);
+  std::string caseText = test::readFileText(casePath);
+  const std::size_t model = caseText.find("model: box.geo");
+  ASSERT_NE(model, std::string::npos);
+  caseText.replace(model, 14, "model: 1 geo.****");
+  std::ofstream(casePath, std::ios::binary) << caseText;
+
+  std::vector<std::string> args = renderArgs(casePath, dir / "out.exr");
+  args.insert(args.end(), {"--timings", (dir / "t.json").string()});
+  const auto result = runVrf(args);
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  const nlohmann::json timings = readJson(dir / "t.json");
+  EXPECT_EQ(timings["frames"], 4);
+  EXPECT_EQ(timings["traversal_builds"], 2);  // steps 0-2 share a geometry, step 3 brings its own
+  for (std::size_t k = 0; k < kTimes.size(); ++k) {
+    const fs::path frame = dir / ("out_000" + std::to_string(k) + ".exr");
+    EXPECT_EQ(differingPixels(image::readExr(frame), renderStepAlone(casePath, k, frame)), 0) << k;
+  }
+  // The moved node shows: the last step alone, framed by its own bounds, is another picture.
+  EXPECT_GT(differingPixels(image::readExr(dir / "out_0003.exr"), renderStepAlone(casePath, 3)), 10);
+}
+
+TEST(StoredStepsRender, TwoRanksWriteTheOneProcessFrames) {
+  test::TemporaryDirectory dir("stored-steps-mpi");
+  test::writeExodusSteps(dir / "box.exo", kTimes);
+  std::vector<std::string> args = renderArgs(dir / "box.exo", dir / "mpi.exr");
+  args.insert(args.end(), {"--timings", (dir / "t.json").string()});
+  const auto result = test::runMpi(2, args);
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_EQ(readJson(dir / "t.json")["traversal_builds"], 1);
+  for (std::size_t k = 0; k < kTimes.size(); ++k) {
+    const fs::path frame = dir / ("mpi_000" + std::to_string(k) + ".exr");
+    EXPECT_EQ(timeOf(frame), k == 2 ? "1.25" : k == 3 ? "2" : k == 1 ? "0.5" : "0");
+    EXPECT_EQ(differingPixels(image::readExr(frame), renderStepAlone(dir / "box.exo", k)), 0) << k;
+  }
 }
 
 TEST(StoredStepsInfo, ListsTheTimeStepsInTextAndJson) {
