@@ -36,6 +36,7 @@
 #include "vrf/render/mesh_frames.h"
 #include "vrf/render/scene.h"
 #include "vrf/render/scene_input.h"
+#include "vrf/render/stored_steps.h"
 
 namespace py = pybind11;
 
@@ -284,9 +285,27 @@ py::object render(const py::object& meshOrPath, const py::object& sceneValue, st
   std::vector<vrf::render::CameraDesc> cameras;
   std::vector<vrf::render::FrameStats> stats;
   std::vector<std::string> warnings;
+  // A file storing several time steps renders as `vrf render --input` renders it: one frame per
+  // step in time order, every frame through the first one's camera (render/stored_steps.h).
+  const std::optional<vrf::render::StoredStepsInput> stored =
+      mesh ? std::nullopt : vrf::render::findStoredSteps(scene, ".");
   {
     py::gil_scoped_release release;
     vrf::runWithThreads(threadCount, [&] {
+      if (stored) {
+        vrf::render::SceneDesc stepScene = scene;
+        for (const std::size_t step : stored->steps) {
+          vrf::io::LoadedMesh loaded =
+              vrf::io::readMesh(stored->file, {policy, vrf::io::defaultReadLimits(), step});
+          warnings.insert(warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
+          const vrf::render::MeshFrames frames(loaded.mesh, stepScene, stored->file.string());
+          stats.emplace_back();
+          images.push_back(frames.render(0, stats.back()));
+          cameras.push_back(frames.camera(0));
+          stepScene.camera = vrf::render::CameraSettings{cameras.front(), false};
+        }
+        return;
+      }
       vrf::render::SceneInputMesh input;
       if (!mesh) input = vrf::render::loadSceneInput(scene, ".", policy);
       warnings = input.warnings;
@@ -309,9 +328,10 @@ py::object render(const py::object& meshOrPath, const py::object& sceneValue, st
     counters["samples"] = stats[f].samples;
     counters["newton_failures"] = stats[f].newtonFailures;
     result["stats"] = counters;
+    if (stored) result["time"] = stored->times[f];
     results.append(result);
   }
-  if (scene.frames.orbitFrames > 1) return results;
+  if (scene.frames.orbitFrames > 1 || stored) return results;
   return results[0];
 }
 
@@ -507,7 +527,8 @@ PYBIND11_MODULE(vrf, m) {
         "Renders a Mesh, a mesh file, or (None) the scene's own input (relative paths from the current "
         "directory) with a scene dict (the keys of a scene file, docs/scene.md). Returns a dict: 'rgba' "
         "(H, W, 4) float32 premultiplied with the background applied, 'depth' / 'samples' (H, W) when the "
-        "scene asks for them, 'camera' and 'stats'; a list of such dicts for an orbit (frames.orbit > 1). "
+        "scene asks for them, 'camera' and 'stats'; a list of such dicts for an orbit (frames.orbit > 1) and for a file storing several time steps (EnSight "
+        "time set, Exodus II, CGNS), one per step in time order with its 'time'. "
         "Nothing is written. threads: a TBB arena of that many threads (0 = all cores; default the scene's "
         "threads). The GIL is released while rendering.");
   m.def("derive", &derive, py::arg("mesh_or_path"), py::kw_only(), py::arg("method") = "tensor",
