@@ -197,7 +197,8 @@ std::vector<SceneKey> makeSceneKeys() {
       {"input", "— (required)", "a mesh file path (string), or an object:"},
       {"input.file", "—",
        "mesh file (`.vtk`, `.vtu`, `.pvtu`, `.vtm`) or time series (`.pvd`, `.vtk.series`, `.vtu.series`, `.vtm.series`: "
-       "one frame per file in time order, `vrf/time` in each EXR header); a relative path is relative to the scene file's directory "
+       "one frame per file in time order, `vrf/time` in each EXR header; so does an EnSight `.case`, Exodus II or CGNS "
+       "file storing several time steps, one frame per step); a relative path is relative to the scene file's directory "
        "(`vrf render SCENE --input FILE` takes FILE relative to the current directory)"},
       {"input.generator", "—", "built-in analytic dataset instead of a file: a `vrf generate` flow name"},
       {"input.resolution", "generator default",
