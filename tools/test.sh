@@ -46,6 +46,7 @@ for t in "${asan_tests[@]}"; do
   # The mpirun cases of programs that mostly run in one process stay in the Release stage too.
   filter='*'
   [ "$t" = cell_data_render_test ] && filter='-*TwoRanks*'
+  [ "$t" = stored_steps_render_test ] && filter='-*TwoRanks*'
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "build/asan/tests/$t" --gtest_brief=1 --gtest_filter="$filter"
 done
