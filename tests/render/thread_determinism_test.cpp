@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <numbers>
 #include <set>
@@ -50,20 +51,21 @@ class ThreadDeterminism : public ::testing::Test {
     d.position = {0.3, -4.0, 0.6};
     d.viewAngle = 35.0;
     std::mutex mutex;
+    std::condition_variable anotherThread;
     std::set<std::thread::id> ids;
     ArenaRender result;
     test::runInArena(threads, [&] {
       FrameStats stats;
       // 96 x 80 px = 30 tiles: enough work for every thread of the arena to take some.
       result.image = renderer.render(Camera(d, 96, 80), stats, [&](double) {
-        bool first = false;
-        {
-          const std::lock_guard lock(mutex);
-          first = ids.insert(std::this_thread::get_id()).second;
-        }
-        // A thread pauses after its first tile, so that on a busy machine the arena's other
-        // threads get to take tiles too; the pixels do not depend on who renders them.
-        if (first) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        std::unique_lock lock(mutex);
+        const bool first = ids.insert(std::this_thread::get_id()).second;
+        if (first) anotherThread.notify_all();
+        // The first thread to finish a tile waits (up to 10 s) until a second thread has finished
+        // one, so that even on a loaded machine the arena's other threads take tiles (a fixed
+        // pause once lost that race under load); the pixels do not depend on who renders them.
+        if (first && ids.size() == 1 && threads > 1)
+          anotherThread.wait_for(lock, std::chrono::seconds(10), [&] { return ids.size() > 1; });
       });
     });
     result.threadsSeen = ids.size();
