@@ -8,6 +8,7 @@
 #include "vrf/io/cgns_reader.h"
 #include "vrf/io/exodus_reader.h"
 #include "vrf/io/input_file.h"
+#include "vrf/io/mapped_file.h"
 #include "vrf/io/mesh_counts.h"
 #include "vrf/io/read_limits.h"
 #include "vrf/mesh/hex_mesh.h"
@@ -100,10 +101,12 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
     throwInputError(path.string(), "", "unknown mesh format '" + ext +
                                            "' (expected .vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti, .vtm, .case, .exo, .e, .ex2 or .cgns)");
   if (ext == ".vtk") checkLegacyHead(path, limits);
-  const std::string bytes = readInputFile(path);
+  // Mapped, not copied: the readers decode straight from the page cache.
+  const MappedFile file(path);
+  const std::string_view bytes = file.bytes();
   if (ext == ".vtu") {
     if (format) *format = "vtu";
-    return parseVtu(bytes, path.string(), limits.memoryBudgetBytes);
+    return parseVtu(bytes, path.string(), limits.memoryBudgetBytes, &file);
   }
   if (isXmlStructuredPath(path)) {
     if (format) *format = ext.substr(1);

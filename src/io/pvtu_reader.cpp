@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <optional>
 #include <pugixml.hpp>
 
 #include "vtk_xml_root.h"
 #include "vrf/core/error.h"
 #include "vrf/io/input_file.h"
+#include "vrf/io/mapped_file.h"
 #include "vrf/io/piece_paths.h"
 #include "vrf/io/vtu_reader.h"
 #include "vrf/mesh/node_merge.h"
@@ -41,9 +43,9 @@ mesh::HexMesh readPvtu(const std::filesystem::path& path, const ReadLimits& limi
   std::uint64_t held = text.size();
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string place = pieceName(i) + " \"" + list[i].filename().string() + "\"";
-    std::string bytes;
+    std::optional<MappedFile> file;
     try {
-      bytes = readInputFile(list[i]);
+      file.emplace(list[i]);
     } catch (const InputError& error) {
       throwInputError(source, place, "cannot read piece file (" + std::string(error.what()) + ")");
     }
@@ -54,7 +56,7 @@ mesh::HexMesh readPvtu(const std::filesystem::path& path, const ReadLimits& limi
                           " (raise it with --max-memory)");
     try {
       // Each piece may spend what the pieces before it left of the budget.
-      pieces.push_back(parseVtu(bytes, list[i].string(), limits.memoryBudgetBytes - held));
+      pieces.push_back(parseVtu(file->bytes(), list[i].string(), limits.memoryBudgetBytes - held, &*file));
     } catch (const InputError& error) {
       // One line naming the .pvtu, the piece, then the piece's own "<file>: <place>: <what>".
       throwInputError(source, pieceName(i), error.what());

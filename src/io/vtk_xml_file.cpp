@@ -15,6 +15,9 @@
 
 #include "base64.h"
 #include "vrf/core/error.h"
+#include "vrf/core/huge_pages.h"
+#include "vrf/core/parallel.h"
+#include "vrf/io/mapped_file.h"
 #include "zlib_inflate.h"
 
 namespace vrf::io::xml {
@@ -74,28 +77,78 @@ std::optional<std::uint64_t> parseUnsigned(std::string_view text) {
 
 bool isSpace(char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t' || c == '\f' || c == '\v'; }
 
-/// Raw appended bytes, read with the same interface as Base64Decoder.
+/// Raw appended bytes, read with the same interface as Base64Decoder, plus views of the bytes
+/// themselves (take), so that nothing is copied before it is decoded, and the hand-back of the
+/// pages read so far when the bytes are a mapped file.
 class RawStream {
  public:
-  explicit RawStream(std::string_view bytes) : bytes_(bytes) {}
+  RawStream(std::string_view bytes, const MappedFile* mapping) : bytes_(bytes), mapping_(mapping) {}
   void read(std::span<std::uint8_t> out) {
-    if (out.size() > bytes_.size() - position_)
-      throw DecodeError("appended data is truncated: needs " + std::to_string(out.size()) + " more bytes, " +
+    const std::string_view view = take(out.size());
+    if (!out.empty()) std::memcpy(out.data(), view.data(), out.size());
+  }
+  /// The next `size` bytes, in place.
+  std::string_view take(std::size_t size) {
+    if (size > bytes_.size() - position_)
+      throw DecodeError("appended data is truncated: needs " + std::to_string(size) + " more bytes, " +
                         std::to_string(bytes_.size() - position_) + " remain");
-    if (!out.empty()) std::memcpy(out.data(), bytes_.data() + position_, out.size());
-    position_ += out.size();
+    const std::string_view view = bytes_.substr(position_, size);
+    position_ += size;
+    return view;
   }
   std::size_t maxRemainingBytes() const { return bytes_.size() - position_; }
+  /// Gives the mapped file's pages up to the current position back (see MappedFile::release).
+  void releaseConsumed() {
+    if (mapping_ != nullptr) mapping_->release(bytes_.substr(released_, position_ - released_));
+    released_ = position_;
+  }
 
  private:
   std::string_view bytes_;
+  const MappedFile* mapping_;
   std::size_t position_ = 0;
+  std::size_t released_ = 0;
 };
 
-void swapElements(std::vector<std::uint8_t>& bytes, std::size_t size) {
+/// Decoded bytes are handed on in chunks of about this size (a whole number of values), and
+/// compressed blocks are inflated in batches of about this many compressed bytes: large enough
+/// that every thread has work, small enough that the window of the file held stays bounded.
+constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+constexpr std::size_t kBatchBytes = std::size_t{32} << 20;
+
+void swapElements(std::span<std::uint8_t> bytes, std::size_t size) {
   if (size < 2) return;
   for (std::size_t i = 0; i + size <= bytes.size(); i += size)
     std::reverse(bytes.begin() + static_cast<std::ptrdiff_t>(i), bytes.begin() + static_cast<std::ptrdiff_t>(i + size));
+}
+
+/// The chunk length used for `elementSize`-byte values: kChunkBytes rounded down to whole values.
+std::size_t chunkBytes(std::size_t elementSize) { return kChunkBytes / elementSize * elementSize; }
+
+/// Byte-swaps `bytes` in place, in parallel chunks.
+void swapInParallel(std::span<std::uint8_t> bytes, std::size_t elementSize) {
+  if (elementSize < 2) return;
+  const std::size_t chunk = chunkBytes(elementSize);
+  parallelForChunks(bytes.size(), chunk, [&](std::size_t begin, std::size_t end) {
+    swapElements(bytes.subspan(begin, end - begin), elementSize);
+  });
+}
+
+/// Hands `bytes` (host order unless `swap`), decoded byte `first` onward, to `sink.convert` in
+/// parallel chunks of whole values.
+void convertInParallel(const ByteSink& sink, std::uint64_t first, std::span<const std::uint8_t> bytes,
+                       std::size_t elementSize, bool swap) {
+  const std::size_t chunk = chunkBytes(elementSize);
+  parallelForChunks(bytes.size(), chunk, [&](std::size_t begin, std::size_t end) {
+    const std::span<const std::uint8_t> part = bytes.subspan(begin, end - begin);
+    if (!swap || elementSize < 2) {
+      sink.convert(first + begin, part);
+      return;
+    }
+    std::vector<std::uint8_t> scratch(part.begin(), part.end());
+    swapElements(scratch, elementSize);
+    sink.convert(first + begin, scratch);
+  });
 }
 
 template <class Stream>
@@ -118,15 +171,59 @@ std::string countMismatch(std::uint64_t bytes, std::size_t elementSize, std::uin
          " x " + std::to_string(components) + " components)";
 }
 
-/// Reads one binary array (header, then data; zlib blocks when compressed) from `stream`.
-/// Every size from the header is checked against `expectedBytes` and the bytes left before
-/// anything is allocated.
+/// The uncompressed data of `size` bytes from `stream`, into `sink`.
+template <class Stream>
+void readUncompressed(Stream& stream, const Encoding& encoding, std::uint64_t size, std::size_t elementSize,
+                      const ByteSink& sink) {
+  const std::span<std::uint8_t> direct = sink.allocate(size);
+  const bool swap = encoding.swapBytes && elementSize > 1;
+  if constexpr (std::is_same_v<Stream, RawStream>) {
+    // Window by window, so that the file's pages read can be given back as the decoding goes.
+    const std::size_t window = kBatchBytes / elementSize * elementSize;
+    for (std::uint64_t done = 0; done < size;) {
+      const auto length = static_cast<std::size_t>(std::min<std::uint64_t>(window, size - done));
+      const std::string_view view = stream.take(length);
+      const std::span<const std::uint8_t> source(reinterpret_cast<const std::uint8_t*>(view.data()), view.size());
+      if (!direct.empty()) {
+        const std::span<std::uint8_t> target = direct.subspan(static_cast<std::size_t>(done), length);
+        parallelForChunks(length, chunkBytes(elementSize), [&](std::size_t begin, std::size_t end) {
+          std::memcpy(target.data() + begin, source.data() + begin, end - begin);
+          if (swap) swapElements(target.subspan(begin, end - begin), elementSize);
+        });
+      } else {
+        convertInParallel(sink, done, source, elementSize, swap);
+      }
+      stream.releaseConsumed();
+      done += length;
+    }
+  } else {
+    if (!direct.empty()) {
+      stream.read(direct);
+      if (swap) swapInParallel(direct, elementSize);
+      return;
+    }
+    std::vector<std::uint8_t> scratch(static_cast<std::size_t>(std::min<std::uint64_t>(size, kBatchBytes / elementSize * elementSize)));
+    for (std::uint64_t done = 0; done < size;) {
+      const auto length = static_cast<std::size_t>(std::min<std::uint64_t>(scratch.size(), size - done));
+      const std::span<std::uint8_t> part(scratch.data(), length);
+      stream.read(part);
+      if (swap) swapInParallel(part, elementSize);
+      convertInParallel(sink, done, part, elementSize, false);
+      done += length;
+    }
+  }
+}
+
+/// Reads one binary array (header, then data; zlib blocks when compressed) from `stream` into
+/// `sink`. Every size from the header is checked against `expectedBytes` and the bytes left
+/// before anything is allocated.
 /// `reserve` is called with the decoded size once the header is checked, before anything is
 /// allocated or inflated: it throws when the memory budget cannot afford it.
+/// Compressed blocks are inflated in parallel, batch by batch; of the blocks that fail, the
+/// first in the file is the one reported, whatever the thread count.
 template <class Stream, class Reserve>
-std::vector<std::uint8_t> readBinary(Stream& stream, const Encoding& encoding, std::uint64_t expectedBytes,
-                                     std::size_t elementSize, const Expected& expected, std::uint64_t components,
-                                     const Reserve& reserve) {
+void readBinary(Stream& stream, const Encoding& encoding, std::uint64_t expectedBytes, std::size_t elementSize,
+                const Expected& expected, std::uint64_t components, const Reserve& reserve, const ByteSink& sink) {
   if (!encoding.compressed) {
     const std::uint64_t size = readHeaderWord(stream, encoding);
     if (size != expectedBytes) {
@@ -139,9 +236,8 @@ std::vector<std::uint8_t> readBinary(Stream& stream, const Encoding& encoding, s
       throw DecodeError("declares " + std::to_string(size) + " bytes but only " +
                         std::to_string(stream.maxRemainingBytes()) + " remain (truncated data)");
     reserve(size);
-    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-    stream.read(bytes);
-    return bytes;
+    readUncompressed(stream, encoding, size, elementSize, sink);
+    return;
   }
   const std::uint64_t blocks = readHeaderWord(stream, encoding);
   const std::uint64_t blockSize = readHeaderWord(stream, encoding);
@@ -179,22 +275,83 @@ std::vector<std::uint8_t> readBinary(Stream& stream, const Encoding& encoding, s
     compressedSizes[static_cast<std::size_t>(block)] = size;
   }
   reserve(total);
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(total));
-  std::vector<std::uint8_t> compressed;
-  std::size_t position = 0;
-  for (std::uint64_t block = 0; block < blocks; ++block) {
-    const std::uint64_t inflated = block + 1 == blocks && lastBlockSize != 0 ? lastBlockSize : blockSize;
-    compressed.resize(static_cast<std::size_t>(compressedSizes[static_cast<std::size_t>(block)]));
-    stream.read(compressed);
-    try {
-      detail::inflateBlock(compressed,
-                           std::span<std::uint8_t>(bytes).subspan(position, static_cast<std::size_t>(inflated)));
-    } catch (const DecodeError& error) {
-      throw DecodeError("block " + std::to_string(block) + ": " + error.what());
-    }
-    position += static_cast<std::size_t>(inflated);
+  std::span<std::uint8_t> direct = sink.allocate(total);
+  // Blocks that split values cannot be converted one by one: they are inflated whole first.
+  std::vector<std::uint8_t> whole;
+  const bool blockwise = direct.empty() && blockSize % elementSize == 0;
+  if (direct.empty() && !blockwise) {
+    whole.resize(static_cast<std::size_t>(total));
+    direct = whole;
   }
-  return bytes;
+  const bool swap = encoding.swapBytes && elementSize > 1;
+  std::vector<std::uint8_t> batchBytes;  // the compressed batch, when the stream decodes (base64)
+  std::vector<std::string> failures;
+  for (std::uint64_t batchBegin = 0; batchBegin < blocks;) {
+    // The batch: whole blocks up to kBatchBytes of compressed data (at least one block).
+    std::uint64_t batchEnd = batchBegin;
+    std::size_t batchSize = 0;
+    while (batchEnd < blocks && (batchEnd == batchBegin || batchSize + compressedSizes[static_cast<std::size_t>(batchEnd)] <= kBatchBytes))
+      batchSize += static_cast<std::size_t>(compressedSizes[static_cast<std::size_t>(batchEnd++)]);
+    std::span<const std::uint8_t> compressed;
+    // A stream that decodes (base64) may fail inside the batch: the blocks before are inflated
+    // first, so that a corrupt block before the bad text is reported, as reading block by block would.
+    std::optional<DecodeError> readFailure;
+    if constexpr (std::is_same_v<Stream, RawStream>) {
+      const std::string_view view = stream.take(batchSize);
+      compressed = {reinterpret_cast<const std::uint8_t*>(view.data()), view.size()};
+    } else {
+      batchBytes.resize(batchSize);
+      std::size_t offset = 0;
+      for (std::uint64_t block = batchBegin; block < batchEnd; ++block) {
+        const auto size = static_cast<std::size_t>(compressedSizes[static_cast<std::size_t>(block)]);
+        try {
+          stream.read(std::span<std::uint8_t>(batchBytes).subspan(offset, size));
+        } catch (const DecodeError& error) {
+          readFailure = error;
+          batchEnd = block;
+          break;
+        }
+        offset += size;
+      }
+      compressed = batchBytes;
+    }
+    const auto count = static_cast<std::size_t>(batchEnd - batchBegin);
+    std::vector<std::size_t> starts(count + 1, 0);
+    for (std::size_t i = 0; i < count; ++i)
+      starts[i + 1] = starts[i] + static_cast<std::size_t>(compressedSizes[static_cast<std::size_t>(batchBegin) + i]);
+    failures.assign(count, std::string());
+    parallelForChunks(count, 1, [&](std::size_t begin, std::size_t end) {
+      std::vector<std::uint8_t> scratch;
+      for (std::size_t i = begin; i < end; ++i) {
+        const std::uint64_t block = batchBegin + i;
+        const std::uint64_t inflated = block + 1 == blocks && lastBlockSize != 0 ? lastBlockSize : blockSize;
+        const std::uint64_t position = block * blockSize;
+        const std::span<const std::uint8_t> input = compressed.subspan(starts[i], starts[i + 1] - starts[i]);
+        try {
+          if (!blockwise) {
+            const std::span<std::uint8_t> target =
+                direct.subspan(static_cast<std::size_t>(position), static_cast<std::size_t>(inflated));
+            detail::inflateBlock(input, target);
+          } else {
+            scratch.resize(static_cast<std::size_t>(inflated));
+            detail::inflateBlock(input, scratch);
+            if (swap) swapElements(scratch, elementSize);
+            sink.convert(position, scratch);
+          }
+        } catch (const DecodeError& error) {
+          failures[i] = "block " + std::to_string(block) + ": " + error.what();
+        }
+      }
+    });
+    for (const std::string& failure : failures)
+      if (!failure.empty()) throw DecodeError(failure);
+    if (readFailure) throw *readFailure;
+    if constexpr (std::is_same_v<Stream, RawStream>) stream.releaseConsumed();
+    batchBegin = batchEnd;
+  }
+  if (blockwise) return;
+  if (swap) swapInParallel(direct, elementSize);
+  if (!whole.empty()) convertInParallel(sink, 0, whole, elementSize, false);
 }
 
 template <class T>
@@ -280,14 +437,17 @@ SplitFile splitAppended(std::string_view bytes, const std::string& source) {
 }  // namespace
 
 std::vector<float> toFloats(const RawArray& array) {
-  std::vector<float> values(array.count());
+  std::vector<float> values;
+  resizeInHugePages(values, array.count());
   visitType(array.type, [&](auto tag) {
     using T = decltype(tag);
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      T value;
-      std::memcpy(&value, array.bytes.data() + i * sizeof(T), sizeof(T));
-      values[i] = static_cast<float>(value);
-    }
+    parallelForChunks(values.size(), kChunkBytes / sizeof(float), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        T value;
+        std::memcpy(&value, array.bytes.data() + i * sizeof(T), sizeof(T));
+        values[i] = static_cast<float>(value);
+      }
+    });
   });
   return values;
 }
@@ -394,25 +554,27 @@ std::uint64_t VtkXmlFile::countAttribute(pugi::xml_node node, const char* name) 
   return *value;
 }
 
-/// Decodes a DataArray of expected.tuples tuples, in any format. Before anything is allocated,
-/// `heldBytesPerValue` per value (what the caller keeps: 4 for floats, 8 for int64) is charged
-/// to the memory estimate, and the decoded bytes must fit on top of it while they are converted.
-RawArray VtkXmlFile::readArray(pugi::xml_node node, const Expected& expected, std::uint64_t heldBytesPerValue) const {
-  RawArray array;
+ArrayLayout VtkXmlFile::arrayLayout(pugi::xml_node node) const {
+  ArrayLayout layout;
   const pugi::xml_attribute typeAttribute = node.attribute("type");
   if (!typeAttribute) fail(node, "missing type");
   const auto type = parseXmlScalarType(typeAttribute.value());
   if (!type) fail(node, "unknown type '" + std::string(typeAttribute.value()) + "'");
-  array.type = *type;
+  layout.type = *type;
   if (node.attribute("NumberOfComponents")) {
-    array.components = countAttribute(node, "NumberOfComponents");
-    if (array.components == 0 || array.components > kMaxComponents)
-      fail(node, "NumberOfComponents " + std::to_string(array.components) + " is out of range [1, " +
+    layout.components = countAttribute(node, "NumberOfComponents");
+    if (layout.components == 0 || layout.components > kMaxComponents)
+      fail(node, "NumberOfComponents " + std::to_string(layout.components) + " is out of range [1, " +
                      std::to_string(kMaxComponents) + "]");
   }
-  const std::size_t elementSize = scalarSize(array.type);
+  return layout;
+}
+
+void VtkXmlFile::decodeArray(pugi::xml_node node, const ArrayLayout& layout, const Expected& expected,
+                             std::uint64_t heldBytesPerValue, const ByteSink& sink) const {
+  const std::size_t elementSize = scalarSize(layout.type);
   // tuples <= 2^32 and components <= 4096 keep this product far below 2^64.
-  const std::uint64_t expectedValues = expected.tuples * array.components;
+  const std::uint64_t expectedValues = expected.tuples * layout.components;
   const std::uint64_t expectedBytes = expectedValues * elementSize;
   const std::string_view format = node.attribute("format").value();
   // What the caller keeps stays charged; the decoded buffer only while it is converted.
@@ -427,14 +589,19 @@ RawArray VtkXmlFile::readArray(pugi::xml_node node, const Expected& expected, st
       // Each ascii value takes at least two characters: the text bounds what it can hold.
       std::string_view text = textOf(node, storage);
       reserve(std::min<std::uint64_t>(expectedValues, text.size() / 2 + 1) * elementSize);
-      array.bytes = parseAscii(text, array.type, expectedValues);
-      if (array.count() != expectedValues)
-        throw DecodeError(countMismatch(array.bytes.size(), elementSize, expectedBytes, expected, array.components));
-      return array;
+      const std::vector<std::uint8_t> bytes = parseAscii(text, layout.type, expectedValues);
+      if (bytes.size() / elementSize != expectedValues)
+        throw DecodeError(countMismatch(bytes.size(), elementSize, expectedBytes, expected, layout.components));
+      const std::span<std::uint8_t> direct = sink.allocate(bytes.size());
+      if (!direct.empty())
+        std::memcpy(direct.data(), bytes.data(), bytes.size());
+      else
+        convertInParallel(sink, 0, bytes, elementSize, false);
+      return;
     }
     if (format == "binary") {
       detail::Base64Decoder stream(textOf(node, storage));
-      array.bytes = readBinary(stream, encoding_, expectedBytes, elementSize, expected, array.components, reserve);
+      readBinary(stream, encoding_, expectedBytes, elementSize, expected, layout.components, reserve, sink);
     } else if (format == "appended") {
       if (!appended_.present) fail(node, "format is appended but the file has no <AppendedData> section");
       const std::uint64_t offset = countAttribute(node, "offset");
@@ -444,10 +611,10 @@ RawArray VtkXmlFile::readArray(pugi::xml_node node, const Expected& expected, st
       const std::string_view payload = appended_.payload.substr(static_cast<std::size_t>(offset));
       if (appended_.base64) {
         detail::Base64Decoder stream(payload);
-        array.bytes = readBinary(stream, encoding_, expectedBytes, elementSize, expected, array.components, reserve);
+        readBinary(stream, encoding_, expectedBytes, elementSize, expected, layout.components, reserve, sink);
       } else {
-        RawStream stream(payload);
-        array.bytes = readBinary(stream, encoding_, expectedBytes, elementSize, expected, array.components, reserve);
+        RawStream stream(payload, mapping_);
+        readBinary(stream, encoding_, expectedBytes, elementSize, expected, layout.components, reserve, sink);
       }
     } else {
       fail(node, format.empty() ? "missing format"
@@ -456,8 +623,47 @@ RawArray VtkXmlFile::readArray(pugi::xml_node node, const Expected& expected, st
   } catch (const DecodeError& error) {
     fail(node, error.what());
   }
-  if (encoding_.swapBytes) swapElements(array.bytes, elementSize);
+}
+
+/// Decodes a DataArray of expected.tuples tuples, in any format. Before anything is allocated,
+/// `heldBytesPerValue` per value (what the caller keeps: 4 for floats, 8 for int64) is charged
+/// to the memory estimate, and the decoded bytes must fit on top of it while they are converted.
+RawArray VtkXmlFile::readArray(pugi::xml_node node, const Expected& expected, std::uint64_t heldBytesPerValue) const {
+  const ArrayLayout layout = arrayLayout(node);
+  RawArray array;
+  array.type = layout.type;
+  array.components = layout.components;
+  ByteSink sink;
+  sink.allocate = [&](std::uint64_t bytes) {
+    resizeInHugePages(array.bytes, static_cast<std::size_t>(bytes));
+    return std::span<std::uint8_t>(array.bytes);
+  };
+  decodeArray(node, layout, expected, heldBytesPerValue, sink);
   return array;
+}
+
+void VtkXmlFile::readFloats(pugi::xml_node node, const ArrayLayout& layout, const Expected& expected,
+                            std::uint64_t heldBytesPerValue, const std::function<float*(std::size_t)>& allocate) const {
+  float* values = nullptr;
+  ByteSink sink;
+  sink.allocate = [&](std::uint64_t bytes) {
+    values = allocate(static_cast<std::size_t>(bytes / scalarSize(layout.type)));
+    // Float32 is what vrf holds: the decoded bytes are the final values.
+    if (layout.type != ScalarType::Float32 || bytes == 0) return std::span<std::uint8_t>();
+    return std::span<std::uint8_t>(reinterpret_cast<std::uint8_t*>(values), static_cast<std::size_t>(bytes));
+  };
+  sink.convert = [&](std::uint64_t firstByte, std::span<const std::uint8_t> bytes) {
+    visitType(layout.type, [&](auto tag) {
+      using T = decltype(tag);
+      float* out = values + firstByte / sizeof(T);
+      for (std::size_t i = 0; i < bytes.size() / sizeof(T); ++i) {
+        T value;
+        std::memcpy(&value, bytes.data() + i * sizeof(T), sizeof(T));
+        out[i] = static_cast<float>(value);
+      }
+    });
+  };
+  decodeArray(node, layout, expected, heldBytesPerValue, sink);
 }
 
 /// The character data of an element; ParaView puts <InformationKey> children before it.
@@ -518,23 +724,27 @@ void VtkXmlFile::readFields(pugi::xml_node data, const Expected& expected, bool 
       skipped_.push_back({name, pointData, type.value()});
       continue;
     }
-    RawArray array = readArray(node, expected);
-    if (pointData && name == "GlobalNodeIds" && !isFloating(array.type)) {
-      if (array.components != 1) fail(node, "NumberOfComponents must be 1, not " + std::to_string(array.components));
-      try {
-        std::vector<std::int64_t> ids = toInt64(array);
-        if (globalNodeIds) *globalNodeIds = std::move(ids);
-      } catch (const DecodeError& error) {
-        fail(node, error.what());
-      }
+    const ArrayLayout layout = arrayLayout(node);
+    if (!(pointData && name == "GlobalNodeIds" && !isFloating(layout.type))) {
+      mesh::DataArray field;
+      field.name = name;
+      field.components = static_cast<int>(layout.components);
+      field.sourceType = layout.type;
+      readFloats(node, layout, expected, sizeof(float), [&](std::size_t count) {
+        resizeInHugePages(field.values, count);
+        return field.values.data();
+      });
+      fields.add(std::move(field));
       continue;
     }
-    mesh::DataArray field;
-    field.name = name;
-    field.components = static_cast<int>(array.components);
-    field.values = toFloats(array);
-    field.sourceType = array.type;
-    fields.add(std::move(field));
+    RawArray array = readArray(node, expected);
+    if (array.components != 1) fail(node, "NumberOfComponents must be 1, not " + std::to_string(array.components));
+    try {
+      std::vector<std::int64_t> ids = toInt64(array);
+      if (globalNodeIds) *globalNodeIds = std::move(ids);
+    } catch (const DecodeError& error) {
+      fail(node, error.what());
+    }
   }
 }
 

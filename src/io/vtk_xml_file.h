@@ -9,7 +9,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <pugixml.hpp>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +20,10 @@
 #include "vrf/io/read_limits.h"
 #include "vrf/mesh/data_array.h"
 #include "vrf/mesh/skipped_array.h"
+
+namespace vrf::io {
+class MappedFile;
+}  // namespace vrf::io
 
 namespace vrf::io::xml {
 
@@ -41,6 +47,23 @@ struct RawArray {
   std::uint64_t components = 1;
   std::vector<std::uint8_t> bytes;
   std::size_t count() const { return bytes.size() / scalarSize(type); }
+};
+
+/// A DataArray's type and NumberOfComponents, read (and checked) before its data.
+struct ArrayLayout {
+  ScalarType type = ScalarType::Float32;
+  std::uint64_t components = 1;
+};
+
+/// Where decodeArray puts the decoded, host-endian bytes. `allocate(bytes)` is called once the
+/// sizes are checked and the memory charged, before anything is inflated: it returns the final
+/// array's storage (exactly `bytes` long) when that holds the file's values as they are, and the
+/// bytes land there directly; or an empty span, and then `convert(firstByte, bytes)` receives
+/// them in chunks of whole values, decoded byte `firstByte` onward, from several threads at
+/// once (disjoint chunks, in no particular order; it must not throw).
+struct ByteSink {
+  std::function<std::span<std::uint8_t>(std::uint64_t bytes)> allocate;
+  std::function<void(std::uint64_t firstByte, std::span<const std::uint8_t> bytes)> convert;
 };
 
 /// What an array must hold: `tuples` tuples, named by `basis` ("NumberOfPoints") in messages.
@@ -79,6 +102,18 @@ class VtkXmlFile {
   /// `heldBytesPerValue` per value (what the caller keeps: 4 for floats, 8 for int64) is charged
   /// to the memory estimate, and the decoded bytes must fit on top of it while they are converted.
   RawArray readArray(pugi::xml_node node, const Expected& expected, std::uint64_t heldBytesPerValue = 4) const;
+  /// The type and components of a DataArray (InputError for a missing or unknown type, or a
+  /// NumberOfComponents out of range), as readArray checks them first.
+  ArrayLayout arrayLayout(pugi::xml_node node) const;
+  /// readArray's decoding (same checks, charges and errors, in the same order) into `sink`:
+  /// compressed blocks are inflated in parallel, and the first defect in file order is the one
+  /// reported, whatever the thread count.
+  void decodeArray(pugi::xml_node node, const ArrayLayout& layout, const Expected& expected,
+                   std::uint64_t heldBytesPerValue, const ByteSink& sink) const;
+  /// Decodes a DataArray as float values into the storage `allocate(valueCount)` returns (Float32
+  /// data is inflated straight into it, other types converted block by block).
+  void readFloats(pugi::xml_node node, const ArrayLayout& layout, const Expected& expected,
+                  std::uint64_t heldBytesPerValue, const std::function<float*(std::size_t)>& allocate) const;
   /// A one-component integer array as int64.
   std::vector<std::int64_t> readIntegers(pugi::xml_node node, const Expected& expected) const;
   /// The DataArray child of `parent` with Name `name`; InputError if there is none.
@@ -99,6 +134,9 @@ class VtkXmlFile {
 
   const std::string& source() const { return source_; }
   MemoryEstimate& memory() const { return memory_; }
+  /// The bytes are this mapped file's: appended raw data read is handed back to it as the
+  /// decoding goes (MappedFile::release), so that a load does not keep the whole file resident.
+  void setMapping(const MappedFile* mapping) { mapping_ = mapping; }
   /// Messages name the piece ("Piece 1 ...") once a file holds more than one.
   void setPiece(bool multiPiece, std::size_t index) {
     multiPiece_ = multiPiece;
@@ -114,6 +152,7 @@ class VtkXmlFile {
   pugi::xml_document document_;
   Appended appended_;
   Encoding encoding_;
+  const MappedFile* mapping_ = nullptr;
   bool multiPiece_ = false;
   std::size_t pieceIndex_ = 0;
   mutable MemoryEstimate memory_;  ///< Charged by the const decoding helpers.

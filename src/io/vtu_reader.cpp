@@ -1,16 +1,21 @@
 #include "vrf/io/vtu_reader.h"
 
+#include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <pugixml.hpp>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "base64.h"
 #include "vrf/core/error.h"
+#include "vrf/core/huge_pages.h"
 #include "vrf/core/scalar_type.h"
 #include "vrf/io/pvtu_reader.h"
 #include "vrf/mesh/mesh_builder.h"
+#include "vrf/mesh/vtk_cell_type.h"
 #include "vtk_xml_file.h"
 
 namespace vrf::io {
@@ -20,11 +25,53 @@ using detail::DecodeError;
 using xml::Expected;
 using xml::RawArray;
 
+/// Calls f(T{}) with the C++ integer type that `type` names (the caller has excluded the
+/// floating types).
+constexpr std::uint64_t kHexNodes = 8;
+constexpr int kHexahedron = static_cast<int>(mesh::VtkCellType::Hexahedron);
+
+/// value >= 0, without a comparison an unsigned type makes pointless (-Wtype-limits).
+template <class T>
+bool nonNegative(T value) {
+  if constexpr (std::is_signed_v<T>)
+    return value >= 0;
+  else
+    return true;
+}
+
+template <class F>
+void visitIntegerType(ScalarType type, F&& f) {
+  switch (type) {
+    case ScalarType::Int8:
+      return f(std::int8_t{});
+    case ScalarType::UInt8:
+      return f(std::uint8_t{});
+    case ScalarType::Int16:
+      return f(std::int16_t{});
+    case ScalarType::UInt16:
+      return f(std::uint16_t{});
+    case ScalarType::Int32:
+      return f(std::int32_t{});
+    case ScalarType::UInt32:
+      return f(std::uint32_t{});
+    case ScalarType::Int64:
+      return f(std::int64_t{});
+    case ScalarType::UInt64:
+      return f(std::uint64_t{});
+    case ScalarType::Float32:
+    case ScalarType::Float64:
+      return;
+  }
+}
+
 /// A .vtu: the shared VTK XML decoding plus the cells and fields of UnstructuredGrid pieces.
 class VtuParser : private xml::VtkXmlFile {
  public:
-  VtuParser(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes)
-      : VtkXmlFile(bytes, source, memoryBudgetBytes) {}
+  VtuParser(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes,
+            const MappedFile* mapping)
+      : VtkXmlFile(bytes, source, memoryBudgetBytes) {
+    setMapping(mapping);
+  }
 
   mesh::HexMesh parse() {
     const pugi::xml_node root = loadDocument();
@@ -89,12 +136,18 @@ class VtuParser : private xml::VtkXmlFile {
     const pugi::xml_node node = points.child("DataArray");
     if (!node) fail(points, "missing DataArray");
     // Held: the floats, then the Vec3f points built from them.
-    const RawArray array = readArray(node, {pointCount, "NumberOfPoints"}, 2 * sizeof(float));
-    if (array.components != 3) fail(node, "NumberOfComponents must be 3, not " + std::to_string(array.components));
-    const std::vector<float> values = toFloats(array);
-    std::vector<Vec3f> result(static_cast<std::size_t>(pointCount));
-    for (std::size_t i = 0; i < result.size(); ++i)
-      result[i] = Vec3f(values[3 * i], values[3 * i + 1], values[3 * i + 2]);
+    const xml::ArrayLayout layout = arrayLayout(node);
+    if (layout.components != 3) {
+      // Decoded first all the same: a defect in the data is reported before the components.
+      readArray(node, {pointCount, "NumberOfPoints"}, 2 * sizeof(float));
+      fail(node, "NumberOfComponents must be 3, not " + std::to_string(layout.components));
+    }
+    static_assert(sizeof(Vec3f) == 3 * sizeof(float), "points are decoded as consecutive floats");
+    std::vector<Vec3f> result;
+    readFloats(node, layout, {pointCount, "NumberOfPoints"}, 2 * sizeof(float), [&](std::size_t values) {
+      resizeInHugePages(result, values / 3);
+      return result.empty() ? nullptr : result.front().data();
+    });
     return result;
   }
 
@@ -105,6 +158,7 @@ class VtuParser : private xml::VtkXmlFile {
       if (cellCount == 0) return;
       fail(piece, "missing <Cells>");
     }
+    if (readRegularHexahedra(cells, pointCount, cellCount, builder)) return;
     // faces/faceoffsets only describe VTK_POLYHEDRON cells, which the builder rejects anyway.
     const pugi::xml_node offsetsNode = namedArray(cells, "offsets");
     const std::vector<std::int64_t> offsets = readIntegers(offsetsNode, {cellCount, "NumberOfCells"});
@@ -135,12 +189,110 @@ class VtuParser : private xml::VtkXmlFile {
       begin = offsets[cell];
     }
   }
+
+  /// The cells of the usual large file, every one a VTK_HEXAHEDRON with offsets 8, 16, 24, ...:
+  /// decoded in parallel straight into the mesh's cells (node ids checked on the way), without
+  /// the int64 copies of the arrays. Returns false, having kept nothing and charged nothing,
+  /// for any other file or on any defect: readCells then decodes the arrays as always and
+  /// reports the first problem, so messages do not depend on this path.
+  bool readRegularHexahedra(pugi::xml_node cells, std::uint64_t pointCount, std::uint64_t cellCount,
+                            mesh::MeshBuilder& builder) const {
+    const auto child = [&](const char* name) {
+      for (pugi::xml_node array : cells.children("DataArray"))
+        if (std::string_view(array.attribute("Name").value()) == name) return array;
+      return pugi::xml_node();
+    };
+    const pugi::xml_node offsetsNode = child("offsets");
+    const pugi::xml_node typesNode = child("types");
+    const pugi::xml_node connectivityNode = child("connectivity");
+    if (!offsetsNode || !typesNode || !connectivityNode) return false;
+    const MemoryEstimate charged = memory_;
+    try {
+      const xml::ArrayLayout offsetsLayout = arrayLayout(offsetsNode);
+      const xml::ArrayLayout typesLayout = arrayLayout(typesNode);
+      const xml::ArrayLayout connectivityLayout = arrayLayout(connectivityNode);
+      for (const xml::ArrayLayout& layout : {offsetsLayout, typesLayout, connectivityLayout})
+        if (isFloating(layout.type) || layout.components != 1) return false;
+      // Each array's values are checked as they are decoded; `irregular` is set by any thread
+      // that finds one outside the regular layout.
+      std::atomic<bool> irregular = false;
+      const auto checkEach = [&](const xml::ArrayLayout& layout, auto isRegular) {
+        xml::ByteSink sink;
+        sink.allocate = [](std::uint64_t) { return std::span<std::uint8_t>(); };
+        sink.convert = [&, isRegular](std::uint64_t firstByte, std::span<const std::uint8_t> bytes) {
+          visitIntegerType(layout.type, [&](auto tag) {
+            using T = decltype(tag);
+            const std::uint64_t first = firstByte / sizeof(T);
+            for (std::size_t i = 0; i < bytes.size() / sizeof(T); ++i) {
+              T value;
+              std::memcpy(&value, bytes.data() + i * sizeof(T), sizeof(T));
+              if (!isRegular(first + i, value)) {
+                irregular.store(true, std::memory_order_relaxed);
+                return;
+              }
+            }
+          });
+        };
+        return sink;
+      };
+      // Held as in readCells, so that the memory estimate passes or fails where it always has.
+      decodeArray(offsetsNode, offsetsLayout, {cellCount, "NumberOfCells"}, sizeof(std::int64_t),
+                  checkEach(offsetsLayout, [](std::uint64_t cell, auto value) {
+                    return nonNegative(value) && static_cast<std::uint64_t>(value) == kHexNodes * (cell + 1);
+                  }));
+      if (irregular) {
+        memory_ = charged;
+        return false;
+      }
+      decodeArray(typesNode, typesLayout, {cellCount, "NumberOfCells"}, sizeof(std::int64_t),
+                  checkEach(typesLayout, [](std::uint64_t, auto value) { return value == kHexahedron; }));
+      if (irregular) {
+        memory_ = charged;
+        return false;
+      }
+      std::vector<mesh::Hex> hexes;
+      xml::ByteSink sink;
+      sink.allocate = [&](std::uint64_t) {
+        resizeInHugePages(hexes, static_cast<std::size_t>(cellCount));
+        return std::span<std::uint8_t>();
+      };
+      sink.convert = [&](std::uint64_t firstByte, std::span<const std::uint8_t> bytes) {
+        visitIntegerType(connectivityLayout.type, [&](auto tag) {
+          using T = decltype(tag);
+          const std::uint64_t first = firstByte / sizeof(T);
+          for (std::size_t i = 0; i < bytes.size() / sizeof(T); ++i) {
+            T value;
+            std::memcpy(&value, bytes.data() + i * sizeof(T), sizeof(T));
+            if (!nonNegative(value) || static_cast<std::uint64_t>(value) >= pointCount) {
+              irregular.store(true, std::memory_order_relaxed);
+              return;
+            }
+            const std::uint64_t index = first + i;
+            hexes[static_cast<std::size_t>(index / kHexNodes)][static_cast<std::size_t>(index % kHexNodes)] =
+                static_cast<mesh::NodeId>(value);
+          }
+        });
+      };
+      decodeArray(connectivityNode, connectivityLayout, {kHexNodes * cellCount, "the last offset"},
+                  sizeof(std::int64_t), sink);
+      if (irregular) {
+        memory_ = charged;
+        return false;
+      }
+      builder.setHexahedra(std::move(hexes));
+      return true;
+    } catch (const InputError&) {
+      memory_ = charged;
+      return false;
+    }
+  }
 };
 
 }  // namespace
 
-mesh::HexMesh parseVtu(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes) {
-  return VtuParser(bytes, source, memoryBudgetBytes).parse();
+mesh::HexMesh parseVtu(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes,
+                       const MappedFile* mapping) {
+  return VtuParser(bytes, source, memoryBudgetBytes, mapping).parse();
 }
 
 }  // namespace vrf::io

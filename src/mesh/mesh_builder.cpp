@@ -23,6 +23,12 @@ void MeshBuilder::reserveCells(std::uint64_t cells) {
   mesh_.cells.reserve(static_cast<std::size_t>(cells));
 }
 
+void MeshBuilder::setHexahedra(std::vector<Hex> cells) {
+  reserveCells(cells.size());
+  cellsSeen_ = cells.size();
+  mesh_.cells = std::move(cells);
+}
+
 void MeshBuilder::addCell(std::uint64_t cellIndex, int vtkType, std::span<const std::int64_t> nodeIds) {
   ++cellsSeen_;
   if (cellsSeen_ > kMaxCells)

@@ -12,6 +12,8 @@
 
 namespace vrf::io {
 
+class MappedFile;
+
 /// Parses the bytes of a .vtu file; `source` names it in errors.
 ///
 /// Points and every PointData/CellData array are stored as float arrays that remember their
@@ -24,7 +26,10 @@ namespace vrf::io {
 /// before it is allocated or inflated: past `memoryBudgetBytes` the read stops with an
 /// InputError giving the estimate. Two arrays of one name in PointData (or CellData) are an
 /// InputError naming both.
+/// `mapping`, when the bytes are a mapped file's, gets the pages of appended raw data back as
+/// they are decoded (MappedFile::release), so that the load does not keep the file resident.
 mesh::HexMesh parseVtu(std::string_view bytes, const std::string& source,
-                       std::uint64_t memoryBudgetBytes = defaultReadLimits().memoryBudgetBytes);
+                       std::uint64_t memoryBudgetBytes = defaultReadLimits().memoryBudgetBytes,
+                       const MappedFile* mapping = nullptr);
 
 }  // namespace vrf::io

@@ -30,6 +30,11 @@ class MeshBuilder {
   /// Throws InputError for a wrong node count or an out-of-range node id.
   void addCell(std::uint64_t cellIndex, int vtkType, std::span<const std::int64_t> nodeIds);
 
+  /// Stores `cells`, VTK_HEXAHEDRON cells in file order with node ids a reader has checked
+  /// against the points, instead of adding them one by one (the fast path of large meshes);
+  /// only before any addCell. Throws InputError past kMaxCells.
+  void setHexahedra(std::vector<Hex> cells);
+
   /// Number of cells added so far (stored or not).
   std::uint64_t cellsSeen() const { return cellsSeen_; }
 
