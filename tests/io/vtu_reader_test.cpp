@@ -11,6 +11,9 @@
 #include <sstream>
 
 #include "support/error_capture.h"
+#include "support/temp_directory.h"
+#include "vrf/core/parallel.h"
+#include "vrf/io/mesh_reader.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
 #include "vrf/io/pvtu_reader.h"
@@ -705,6 +708,201 @@ TEST(VtuReaderLimits, DuplicateArrayNamesAreRefusedNamingBoth) {
       << message;
   EXPECT_EQ(message.rfind("dup.vtu: DataArray \"p\" (line ", 0), 0u) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Parallel decoding: an n x n x n grid of hexahedra, large enough for many zlib blocks and
+// several chunks per array, reads to the same mesh, bit for bit, on 1 thread and on several, in
+// every encoding; a defect gives the same message whatever the thread count.
+
+struct GridFile {
+  std::size_t n = 16;
+  bool firstCellVoxel = false;  ///< Cell 0 written as a VTK_VOXEL: not the all-hexahedra layout.
+};
+
+std::size_t gridNode(std::size_t n, std::size_t i, std::size_t j, std::size_t k) {
+  return i + (n + 1) * (j + (n + 1) * k);
+}
+
+/// The hexahedron (VTK order) of grid cell (i, j, k): the value the reader must produce.
+mesh::Hex gridHex(std::size_t n, std::size_t i, std::size_t j, std::size_t k) {
+  const auto id = [&](std::size_t di, std::size_t dj, std::size_t dk) {
+    return static_cast<mesh::NodeId>(gridNode(n, i + di, j + dj, k + dk));
+  };
+  return {id(0, 0, 0), id(1, 0, 0), id(1, 1, 0), id(0, 1, 0), id(0, 0, 1), id(1, 0, 1), id(1, 1, 1), id(0, 1, 1)};
+}
+
+std::string encodeGrid(const EncodeOptions& options, const GridFile& grid) {
+  const std::size_t n = grid.n;
+  const std::size_t nodes = (n + 1) * (n + 1) * (n + 1);
+  const std::size_t cells = n * n * n;
+  TestArray points{"Points", options.pointType, 3, {}};
+  TestArray velocity{"velocity", ScalarType::Float32, 3, {}};
+  TestArray pressure{"p", ScalarType::Float64, 1, {}};
+  for (std::size_t k = 0; k <= n; ++k)
+    for (std::size_t j = 0; j <= n; ++j)
+      for (std::size_t i = 0; i <= n; ++i) {
+        const auto x = static_cast<double>(i) * 0.25, y = static_cast<double>(j) * 0.5, z = static_cast<double>(k);
+        points.values.insert(points.values.end(), {x, y - 3.0, z + 0.125});
+        velocity.values.insert(velocity.values.end(), {y, -x, 0.5 * z});
+        pressure.values.push_back(x / 3.0 + y);
+      }
+  TestArray connectivity{"connectivity", options.header64 ? ScalarType::Int64 : ScalarType::UInt32, 1, {}};
+  TestArray offsets{"offsets", ScalarType::Int64, 1, {}};
+  TestArray types{"types", ScalarType::UInt8, 1, {}};
+  TestArray cellId{"cellId", ScalarType::Int32, 1, {}};
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t i = 0; i < n; ++i) {
+        const mesh::Hex hex = gridHex(n, i, j, k);
+        const bool voxel = grid.firstCellVoxel && i + j + k == 0;
+        for (std::size_t c = 0; c < 8; ++c)
+          connectivity.values.push_back(voxel ? hex[static_cast<std::size_t>(mesh::kVoxelToHex[c])] : hex[c]);
+        offsets.values.push_back(static_cast<double>(connectivity.values.size()));
+        types.values.push_back(voxel ? 11 : 12);
+        cellId.values.push_back(static_cast<double>(offsets.values.size()) - 1000.0);
+      }
+  Encoder encoder(options);
+  std::string piece = "<Piece NumberOfPoints=\"" + std::to_string(nodes) + "\" NumberOfCells=\"" +
+                      std::to_string(cells) + "\">\n<PointData>\n";
+  piece += encoder.dataArray(velocity) + encoder.dataArray(pressure);
+  piece += "</PointData>\n<CellData>\n" + encoder.dataArray(cellId) + "</CellData>\n<Points>\n";
+  piece += encoder.dataArray(points) + "</Points>\n<Cells>\n";
+  piece += encoder.dataArray(connectivity) + encoder.dataArray(offsets) + encoder.dataArray(types);
+  return encoder.file(piece + "</Cells>\n</Piece>\n");
+}
+
+mesh::HexMesh parseWithThreads(int threads, std::string_view text) {
+  mesh::HexMesh mesh;
+  runWithThreads(threads, [&] { mesh = parseVtu(text, "grid.vtu"); });
+  return mesh;
+}
+
+/// The grid's cells and a few values, from the formulas encodeGrid wrote them with.
+void expectGrid(const mesh::HexMesh& mesh, std::size_t n) {
+  ASSERT_EQ(mesh.cellCount(), n * n * n);
+  ASSERT_EQ(mesh.nodeCount(), (n + 1) * (n + 1) * (n + 1));
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(mesh.cells[i + n * (j + n * k)], gridHex(n, i, j, k)) << i << " " << j << " " << k;
+  const std::size_t last = mesh.nodeCount() - 1;
+  EXPECT_EQ(mesh.points[last], Vec3f(0.25f * static_cast<float>(n), 0.5f * static_cast<float>(n) - 3.0f,
+                                     static_cast<float>(n) + 0.125f));
+  EXPECT_EQ(mesh.pointData.find("p")->values[last], static_cast<float>(static_cast<double>(n) * 0.25 / 3.0 +
+                                                                       static_cast<double>(n) * 0.5));
+  EXPECT_EQ(mesh.pointData.find("velocity")->at(last, 1), -0.25f * static_cast<float>(n));
+  EXPECT_EQ(mesh.cellData.find("cellId")->values.back(), static_cast<float>(n * n * n) - 1000.0f);
+}
+
+class VtuParallelEncodings : public ::testing::TestWithParam<EncodeOptions> {};
+
+TEST_P(VtuParallelEncodings, SameMeshForAnyThreadCount) {
+  for (const bool voxel : {false, true}) {
+    SCOPED_TRACE(voxel ? "first cell a voxel" : "all hexahedra");
+    const std::string text = encodeGrid(GetParam(), {10, voxel});
+    const mesh::HexMesh serial = parseWithThreads(1, text);
+    expectGrid(serial, 10);
+    for (const int threads : {2, 4}) expectSameMesh(parseWithThreads(threads, text), serial);
+  }
+}
+
+/// Blocks of 1004 bytes split 8-byte values (inflated whole, then converted); 4-byte values
+/// and the 1-byte types go block by block.
+std::vector<EncodeOptions> parallelCombinations() {
+  std::vector<EncodeOptions> list = allCombinations();
+  for (EncodeOptions& options : list) options.blockSize = 1004;
+  return list;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFormats, VtuParallelEncodings, ::testing::ValuesIn(parallelCombinations()),
+                         [](const ::testing::TestParamInfo<EncodeOptions>& param) {
+                           const EncodeOptions& o = param.param;
+                           return formatName(o.format) + (o.compressed ? "Zlib" : "") + (o.header64 ? "H64" : "H32") +
+                                  (o.bigEndian ? "Big" : "Little") + std::string(xmlName(o.pointType));
+                         });
+
+TEST(VtuParallelLoad, LargeArraysSpanManyChunksAndBatches) {
+  // 28^3 cells: the connectivity (Int64) is 1.4 MiB, more than one of the reader's 1 MiB chunks.
+  for (const bool compressed : {false, true}) {
+    SCOPED_TRACE(compressed ? "zlib, 64 KiB blocks" : "raw");
+    EncodeOptions options{Format::AppendedRaw, compressed, true};
+    options.blockSize = 64 << 10;
+    const std::string text = encodeGrid(options, {28, false});
+    const mesh::HexMesh serial = parseWithThreads(1, text);
+    expectGrid(serial, 28);
+    expectSameMesh(parseWithThreads(3, text), serial);
+  }
+}
+
+/// The payload offset of the appended array named `name` and its compressed block starts
+/// (relative to the payload), read from a UInt32-header zlib file as VTK lays it out.
+std::vector<std::size_t> blockStarts(const std::string& text, const std::string& name, std::size_t& payload) {
+  payload = text.find('_', text.find("<AppendedData")) + 1;
+  const std::size_t element = text.find("Name=\"" + name + "\"");
+  const std::size_t offsetAt = text.find("offset=\"", element) + 8;
+  const std::size_t offset = std::stoul(text.substr(offsetAt, text.find('"', offsetAt) - offsetAt));
+  const auto word = [&](std::size_t index) {
+    std::uint32_t value = 0;
+    std::memcpy(&value, text.data() + payload + offset + 4 * index, 4);
+    return static_cast<std::size_t>(value);
+  };
+  const std::size_t blocks = word(0);
+  std::vector<std::size_t> starts;
+  std::size_t position = offset + 4 * (3 + blocks);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    starts.push_back(position);
+    position += word(3 + b);
+  }
+  return starts;
+}
+
+TEST(VtuParallelLoad, FirstCorruptBlockIsReportedForAnyThreadCount) {
+  EncodeOptions options{Format::AppendedRaw, true};
+  options.blockSize = 1024;
+  std::string text = encodeGrid(options, {10, false});
+  std::size_t payload = 0;
+  const std::vector<std::size_t> starts = blockStarts(text, "connectivity", payload);
+  ASSERT_GT(starts.size(), 9u);
+  // Blocks 3 and 8 lose their zlib header: both fail, block 3 comes first in the file.
+  for (const std::size_t block : {8, 3}) text[payload + starts[block]] = 0x00;
+  const std::string serial = test::inputErrorOf([&] { parseWithThreads(1, text); });
+  EXPECT_EQ(serial.rfind("grid.vtu: DataArray \"connectivity\" (line ", 0), 0u) << serial;
+  EXPECT_NE(serial.find("): block 3: corrupt zlib block"), std::string::npos) << serial;
+  for (const int threads : {2, 4})
+    EXPECT_EQ(test::inputErrorOf([&] { parseWithThreads(threads, text); }), serial) << threads << " threads";
+}
+
+TEST(VtuParallelLoad, FirstBadNodeIdIsReportedForAnyThreadCount) {
+  // Uncompressed raw UInt32 connectivity: two ids are set past the node count, the first at
+  // index 100, the other far behind it.
+  const EncodeOptions options{Format::AppendedRaw};
+  std::string text = encodeGrid(options, {10, false});
+  std::size_t payload = text.find('_', text.find("<AppendedData")) + 1;
+  const std::size_t element = text.find("Name=\"connectivity\"");
+  const std::size_t offsetAt = text.find("offset=\"", element) + 8;
+  payload += std::stoul(text.substr(offsetAt, text.find('"', offsetAt) - offsetAt)) + 4;  // past the size word
+  for (const std::uint32_t index : {7000u, 100u}) {
+    const std::uint32_t bad = 5000000 + index;
+    std::memcpy(text.data() + payload + 4 * index, &bad, 4);
+  }
+  const std::string serial = test::inputErrorOf([&] { parseWithThreads(1, text); });
+  EXPECT_NE(serial.find("node id 5000100 at index 100 is out of range [0, 1331)"), std::string::npos) << serial;
+  for (const int threads : {2, 4})
+    EXPECT_EQ(test::inputErrorOf([&] { parseWithThreads(threads, text); }), serial) << threads << " threads";
+}
+
+TEST(VtuParallelLoad, AMappedFileReadsLikeItsBytes) {
+  // readMesh maps the file and hands its pages back as it decodes; the mesh is the same.
+  EncodeOptions options{Format::AppendedRaw, true};
+  options.blockSize = 8192;
+  const std::string text = encodeGrid(options, {12, false});
+  const test::TemporaryDirectory directory("vtu-mapped");
+  const std::filesystem::path path = directory / "grid.vtu";
+  std::ofstream(path, std::ios::binary) << text;
+  const mesh::HexMesh expected = parseWithThreads(1, text);
+  expectSameMesh(readMeshUnvalidated(path), expected);
+  expectSameMesh(readMeshUnvalidated(path), expected);  // read again after the pages were released
 }
 
 }  // namespace
