@@ -19,6 +19,17 @@ constexpr int neighbourAlong(int c, int axis) {
   return -1;
 }
 
+/// neighbourAlong for every corner and axis, computed once at compile time: the Jacobian check
+/// runs for every cell of every load, and the search per corner used to dominate it.
+constexpr std::array<std::array<std::size_t, 3>, 8> kNeighbours = [] {
+  std::array<std::array<std::size_t, 3>, 8> table{};
+  for (int c = 0; c < 8; ++c)
+    for (int axis = 0; axis < 3; ++axis)
+      table[static_cast<std::size_t>(c)][static_cast<std::size_t>(axis)] =
+          static_cast<std::size_t>(neighbourAlong(c, axis));
+  return table;
+}();
+
 constexpr std::size_t kGrain = 1u << 14;
 
 }  // namespace
@@ -30,7 +41,7 @@ double minScaledCornerJacobian(const HexMesh& mesh, CellId cell) {
   double longest = 0.0;
   for (int c = 0; c < 8; ++c)
     for (int axis = 0; axis < 3; ++axis)
-      longest = std::max(longest, (x[static_cast<std::size_t>(neighbourAlong(c, axis))] -
+      longest = std::max(longest, (x[kNeighbours[static_cast<std::size_t>(c)][static_cast<std::size_t>(axis)]] -
                                    x[static_cast<std::size_t>(c)]).squaredNorm());
   longest = std::sqrt(longest);
   if (!(longest > 0.0)) return 0.0;
@@ -40,7 +51,8 @@ double minScaledCornerJacobian(const HexMesh& mesh, CellId cell) {
     Mat3d jac;
     for (int axis = 0; axis < 3; ++axis) {
       const double sign = kHexCorner[static_cast<std::size_t>(c)][static_cast<std::size_t>(axis)] ? -1.0 : 1.0;
-      jac.col(axis) = sign * (x[static_cast<std::size_t>(neighbourAlong(c, axis))] - x[static_cast<std::size_t>(c)]);
+      jac.col(axis) = sign * (x[kNeighbours[static_cast<std::size_t>(c)][static_cast<std::size_t>(axis)]] -
+                              x[static_cast<std::size_t>(c)]);
     }
     smallest = std::min(smallest, jac.determinant());
   }
