@@ -31,3 +31,10 @@ find_library(VRF_CGNS_LIBRARY NAMES cgns REQUIRED)
 add_library(vrf_cgns INTERFACE IMPORTED)
 target_include_directories(vrf_cgns INTERFACE ${VRF_CGNS_INCLUDE_DIR})
 target_link_libraries(vrf_cgns INTERFACE ${VRF_CGNS_LIBRARY})
+# libdeflate (libdeflate-dev, pkg-config only in Debian 12): inflates a VTK XML file's zlib blocks
+# two to three times faster than zlib; found by header and library like the two above.
+find_path(VRF_DEFLATE_INCLUDE_DIR libdeflate.h REQUIRED)
+find_library(VRF_DEFLATE_LIBRARY NAMES deflate REQUIRED)
+add_library(vrf_libdeflate INTERFACE IMPORTED)
+target_include_directories(vrf_libdeflate INTERFACE ${VRF_DEFLATE_INCLUDE_DIR})
+target_link_libraries(vrf_libdeflate INTERFACE ${VRF_DEFLATE_LIBRARY})

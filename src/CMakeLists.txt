@@ -34,7 +34,7 @@ target_include_directories(vrf_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated
 vrf_add_module(mesh DEPS vrf::core)
 # Exodus II and CGNS are included only by src/io/exodus_reader.cpp and src/io/cgns_reader.cpp;
 # io reads .series time series (JSON) with the strict parser of json, which needs only core.
-vrf_add_module(io DEPS vrf::mesh PRIVATE_DEPS vrf::json pugixml::pugixml ZLIB::ZLIB vrf_exodusii vrf_cgns)
+vrf_add_module(io DEPS vrf::mesh PRIVATE_DEPS vrf::json pugixml::pugixml ZLIB::ZLIB vrf_libdeflate vrf_exodusii vrf_cgns)
 vrf_add_module(gen DEPS vrf::io)
 vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG TIFF::TIFF)
 vrf_add_module(field DEPS vrf::mesh)

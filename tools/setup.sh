@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang libclang-rt-14-dev
   libembree-dev libtbb-dev libeigen3-dev libgsl-dev libopenexr-dev
   libopenmpi-dev openmpi-bin libpugixml-dev nlohmann-json3-dev libcli11-dev
-  libpng-dev libtiff-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libpng-dev libtiff-dev zlib1g-dev libdeflate-dev libgtest-dev libgmock-dev libbenchmark-dev
   libexodusii-dev libnetcdf-dev libcgns-dev
   python3 python3-matplotlib
   pybind11-dev python3-dev python3-numpy python3-pytest

@@ -1,29 +1,40 @@
 #include "zlib_inflate.h"
 
-#include <zlib.h>
+#include <libdeflate.h>
 
-#include <limits>
+#include <memory>
+#include <new>
 #include <string>
 
 #include "base64.h"
 
 namespace vrf::io::detail {
+namespace {
+
+struct DecompressorDeleter {
+  void operator()(libdeflate_decompressor* decompressor) const { libdeflate_free_decompressor(decompressor); }
+};
+
+/// One decompressor per thread: blocks are inflated in parallel, and a decompressor holds state.
+libdeflate_decompressor& threadDecompressor() {
+  thread_local const std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> decompressor(
+      libdeflate_alloc_decompressor());
+  if (!decompressor) throw std::bad_alloc();
+  return *decompressor;
+}
+
+}  // namespace
 
 void inflateBlock(std::span<const std::uint8_t> compressed, std::span<std::uint8_t> out) {
-  // Blocks are at most a few MiB in practice, but uLong may be 32 bits: refuse what it cannot hold.
-  if (compressed.size() > std::numeric_limits<uLong>::max() || out.size() > std::numeric_limits<uLong>::max())
-    throw DecodeError("zlib block too large");
+  // libdeflate (as zlib's uncompress) stops at the end of the stream and checks its Adler-32.
   std::uint8_t probe = 0;
-  // zlib rejects a null or empty output buffer even for an empty stream; give it one byte then.
-  Bytef* destination = out.empty() ? &probe : out.data();
-  uLongf destinationSize = out.empty() ? 1 : static_cast<uLongf>(out.size());
-  uLong sourceSize = static_cast<uLong>(compressed.size());
-  const int status = uncompress2(destination, &destinationSize, compressed.data(), &sourceSize);
-  // uncompress2 reports Z_BUF_ERROR only when the output is full but the stream goes on.
-  if (status == Z_BUF_ERROR || (out.empty() && status == Z_OK && destinationSize != 0))
+  void* destination = out.empty() ? &probe : out.data();
+  std::size_t produced = 0;
+  const libdeflate_result status = libdeflate_zlib_decompress(&threadDecompressor(), compressed.data(),
+                                                              compressed.size(), destination, out.size(), &produced);
+  if (status == LIBDEFLATE_INSUFFICIENT_SPACE)
     throw DecodeError("zlib block inflates to more than its declared " + std::to_string(out.size()) + " bytes");
-  if (status != Z_OK) throw DecodeError(std::string("corrupt zlib block (") + zError(status) + ")");
-  const std::size_t produced = out.empty() ? 0 : destinationSize;
+  if (status != LIBDEFLATE_SUCCESS) throw DecodeError("corrupt zlib block (data error)");
   if (produced != out.size())
     throw DecodeError("zlib block inflates to " + std::to_string(produced) + " bytes, declared " +
                       std::to_string(out.size()));

@@ -16,7 +16,7 @@ inline constexpr std::uint64_t maxInflatedSize(std::uint64_t compressedBytes) {
   return compressedBytes * kMaxZlibRatio + 64;
 }
 
-/// Inflates one zlib stream into `out`, which must be exactly its uncompressed size; throws
+/// Inflates one zlib stream (with libdeflate, thread-safe) into `out`, which must be exactly its uncompressed size; throws
 /// DecodeError (base64.h) if the data is corrupt or inflates to a different size.
 void inflateBlock(std::span<const std::uint8_t> compressed, std::span<std::uint8_t> out);
 
