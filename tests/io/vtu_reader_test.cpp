@@ -873,6 +873,32 @@ TEST(VtuParallelLoad, FirstCorruptBlockIsReportedForAnyThreadCount) {
     EXPECT_EQ(test::inputErrorOf([&] { parseWithThreads(threads, text); }), serial) << threads << " threads";
 }
 
+TEST(VtuParallelLoad, ACorruptBlockBeforeBadBase64IsReportedFirst) {
+  // Inline base64 zlib: the data chunk of the connectivity starts with block 0's zlib header, and
+  // an invalid character sits near its end, in the same batch. Read block by block, block 0 fails
+  // first; so it must when the batch is decoded before its blocks are inflated in parallel.
+  EncodeOptions options{Format::Binary, true};
+  options.blockSize = 1024;
+  const std::string text = encodeGrid(options, {10, false});
+  const std::size_t element = text.find("Name=\"connectivity\"");
+  const std::size_t chunkStart = text.find('>', element) + 4;  // past ">\n  "
+  const std::size_t blocks = (8 * 1000 * 4 + options.blockSize - 1) / options.blockSize;
+  const std::size_t dataStart = chunkStart + 4 * ((4 * (3 + blocks) + 2) / 3);
+  const std::size_t dataEnd = text.find('\n', chunkStart);
+  ASSERT_EQ(text.substr(dataStart, 2), "eJ");  // 0x78 0x9c: zlib's header, base64-encoded
+  std::string badCharacter = text;
+  badCharacter[dataEnd - 10] = '*';
+  const std::string onlyBase64 = test::inputErrorOf([&] { parseWithThreads(1, badCharacter); });
+  EXPECT_NE(onlyBase64.find("invalid base64 character"), std::string::npos) << onlyBase64;
+  std::string both = badCharacter;
+  both[dataStart] = 'A';
+  for (const int threads : {1, 2, 4}) {
+    const std::string message = test::inputErrorOf([&] { parseWithThreads(threads, both); });
+    EXPECT_NE(message.find("DataArray \"connectivity\" (line "), std::string::npos) << message;
+    EXPECT_NE(message.find("): block 0: corrupt zlib block"), std::string::npos) << threads << ": " << message;
+  }
+}
+
 TEST(VtuParallelLoad, FirstBadNodeIdIsReportedForAnyThreadCount) {
   // Uncompressed raw UInt32 connectivity: two ids are set past the node count, the first at
   // index 100, the other far behind it.
