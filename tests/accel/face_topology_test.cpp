@@ -2,10 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
 
+#include "support/explicit_arena.h"
 #include "vrf/accel/hex_intersect.h"
 #include "vrf/core/error.h"
+#include "vrf/gen/generator.h"
 
 namespace vrf::accel {
 namespace {
@@ -31,6 +39,122 @@ mesh::HexMesh gridMesh(int nx, int ny, int nz, bool periodicX = false) {
         }
         m.cells.push_back(h);
       }
+  return m;
+}
+
+/// The table as the serial implementation before issue 15 built it (kept as the reference):
+/// faces bucketed by their lowest node, each bucket sorted by (sorted nodes, face index), runs
+/// of two paired, a run of three or more an error naming its third face, the smallest such.
+struct ReferenceTopology {
+  std::vector<mesh::CellId> neighbourCell;
+  std::vector<std::uint8_t> neighbourFace;
+  std::vector<CellFace> boundary;
+  std::size_t interior = 0;
+  std::optional<std::string> error;
+
+  explicit ReferenceTopology(const mesh::HexMesh& mesh) {
+    const std::size_t faces = mesh.cells.size() * 6;
+    neighbourCell.assign(faces, kNoCell);
+    neighbourFace.assign(faces, 0);
+    auto sortedNodes = [&](std::size_t f) {
+      std::array<mesh::NodeId, 4> n{};
+      for (unsigned i = 0; i < 4; ++i) n[i] = mesh.cells[f / 6][kHexFaces[f % 6][i]];
+      std::sort(n.begin(), n.end());
+      return n;
+    };
+    std::vector<std::vector<std::size_t>> buckets(mesh.points.size());
+    for (std::size_t f = 0; f < faces; ++f) buckets[sortedNodes(f)[0]].push_back(f);
+    std::uint64_t firstOverShared = ~std::uint64_t{0};
+    for (const std::vector<std::size_t>& bucket : buckets) {
+      std::vector<std::pair<std::array<mesh::NodeId, 4>, std::size_t>> keyed;
+      for (std::size_t f : bucket) keyed.emplace_back(sortedNodes(f), f);
+      std::sort(keyed.begin(), keyed.end());
+      for (std::size_t i = 0; i < keyed.size();) {
+        std::size_t j = i + 1;
+        while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
+        if (j - i == 2) {
+          const std::size_t a = keyed[i].second, b = keyed[i + 1].second;
+          neighbourCell[a] = static_cast<mesh::CellId>(b / 6);
+          neighbourFace[a] = static_cast<std::uint8_t>(b % 6);
+          neighbourCell[b] = static_cast<mesh::CellId>(a / 6);
+          neighbourFace[b] = static_cast<std::uint8_t>(a % 6);
+          ++interior;
+        } else if (j - i > 2) {
+          firstOverShared = std::min<std::uint64_t>(firstOverShared, keyed[i + 2].second);
+        }
+        i = j;
+      }
+    }
+    if (firstOverShared != ~std::uint64_t{0}) {
+      error = "mesh: cell " + std::to_string(firstOverShared / 6) + " face " + std::to_string(firstOverShared % 6) +
+              ": face shared by more than two cells (non-conforming mesh)";
+    }
+    for (std::size_t f = 0; f < faces; ++f)
+      if (neighbourCell[f] == kNoCell) boundary.push_back({static_cast<mesh::CellId>(f / 6), static_cast<std::uint8_t>(f % 6)});
+  }
+};
+
+/// Builds the table on `threads` threads; the error message instead if it throws.
+std::optional<std::string> buildOn(int threads, const mesh::HexMesh& mesh, bool wideEntries,
+                                   std::optional<FaceTopology>& out) {
+  std::optional<std::string> error;
+  test::runInArena(threads, [&] {
+    try {
+      out.emplace(mesh, FaceTopologyOptions{wideEntries});
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+  });
+  return error;
+}
+
+/// Every neighbour, neighbour face, boundary face (in order) and the interior count of the
+/// table equal the reference's, for 1, 2 and 3 threads and both entry widths; or both fail with
+/// the same message. Returns the number of interior faces.
+std::size_t expectSameAsReference(const mesh::HexMesh& mesh) {
+  const ReferenceTopology reference(mesh);
+  for (bool wide : {false, true}) {
+    for (int threads : {1, 2, 3}) {
+      SCOPED_TRACE("threads " + std::to_string(threads) + (wide ? ", 64-bit entries" : ", 32-bit entries"));
+      std::optional<FaceTopology> topology;
+      const std::optional<std::string> error = buildOn(threads, mesh, wide, topology);
+      EXPECT_EQ(error, reference.error);
+      if (error || reference.error) continue;
+      EXPECT_EQ(topology->interiorFaceCount(), reference.interior);
+      std::size_t mismatches = 0;
+      for (std::size_t f = 0; f < reference.neighbourCell.size(); ++f) {
+        const auto cell = static_cast<mesh::CellId>(f / 6);
+        const auto face = static_cast<unsigned>(f % 6);
+        if (topology->neighbour(cell, face) != reference.neighbourCell[f]) ++mismatches;
+        if (reference.neighbourCell[f] != kNoCell && topology->neighbourFace(cell, face) != reference.neighbourFace[f])
+          ++mismatches;
+      }
+      EXPECT_EQ(mismatches, 0u);
+      const std::vector<CellFace>& boundary = topology->boundaryFaces();
+      EXPECT_EQ(boundary.size(), reference.boundary.size());
+      if (boundary.size() != reference.boundary.size()) continue;
+      for (std::size_t i = 0; i < boundary.size(); ++i) {
+        EXPECT_EQ(boundary[i].cell, reference.boundary[i].cell) << i;
+        EXPECT_EQ(boundary[i].face, reference.boundary[i].face) << i;
+      }
+    }
+  }
+  return reference.interior;
+}
+
+/// The mesh with its node ids renumbered by a random permutation and its cells shuffled: faces
+/// then fall in bins far from their cells' chunks.
+mesh::HexMesh shuffled(mesh::HexMesh m, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<mesh::NodeId> renumber(m.points.size());
+  std::iota(renumber.begin(), renumber.end(), mesh::NodeId{0});
+  std::shuffle(renumber.begin(), renumber.end(), rng);
+  std::vector<Vec3f> points(m.points.size());
+  for (std::size_t n = 0; n < m.points.size(); ++n) points[renumber[n]] = m.points[n];
+  m.points = points;
+  for (mesh::Hex& hex : m.cells)
+    for (mesh::NodeId& node : hex) node = renumber[node];
+  std::shuffle(m.cells.begin(), m.cells.end(), rng);
   return m;
 }
 
@@ -95,6 +219,77 @@ TEST(FaceTopology, FacesOfUnitCubeAreOutwardCounterClockwise) {
 }
 
 }  // namespace
+TEST(FaceTopology, LargeGridHasAnalyticCountsAndMatchesTheReference) {
+  // 40 x 40 x 21 cells: 36,982 nodes in ten bins of 4,096, 33,600 cells in three chunks.
+  const int nx = 40, ny = 40, nz = 21;
+  const mesh::HexMesh m = gridMesh(nx, ny, nz);
+  const std::size_t interior = expectSameAsReference(m);
+  EXPECT_EQ(interior, std::size_t((nx - 1) * ny * nz + nx * (ny - 1) * nz + nx * ny * (nz - 1)));
+  const FaceTopology topology(m);
+  EXPECT_EQ(topology.boundaryFaces().size(), 2u * (nx * ny + ny * nz + nz * nx));
+  // Interior cell (5, 7, 9): every neighbour is the grid's, seen through the opposite face.
+  const mesh::CellId cell = cellIndex(5, 7, 9, nx, ny);
+  EXPECT_EQ(topology.neighbour(cell, 0), cellIndex(4, 7, 9, nx, ny));
+  EXPECT_EQ(topology.neighbour(cell, 3), cellIndex(5, 8, 9, nx, ny));
+  EXPECT_EQ(topology.neighbour(cell, 5), cellIndex(5, 7, 10, nx, ny));
+  EXPECT_EQ(topology.neighbourFace(cell, 5), 4u);
+}
+
+TEST(FaceTopology, ShuffledNodesAndCellsMatchTheReference) {
+  const int nx = 37, ny = 29, nz = 23;
+  const mesh::HexMesh m = shuffled(gridMesh(nx, ny, nz, true), 7);
+  const std::size_t interior = expectSameAsReference(m);
+  EXPECT_EQ(interior, std::size_t(nx * ny * nz + nx * (ny - 1) * nz + nx * ny * (nz - 1)));  // periodic in x
+}
+
+TEST(FaceTopology, SmallMeshesMatchTheReference) {
+  expectSameAsReference(gridMesh(1, 1, 1));
+  expectSameAsReference(gridMesh(3, 4, 5));
+  expectSameAsReference(gridMesh(6, 2, 2, true));
+  expectSameAsReference(shuffled(gridMesh(5, 3, 4), 3));
+}
+
+TEST(FaceTopology, WavyVortexAnnulusMatchesTheReference) {
+  // The default scene's flow domain: an annulus, periodic in theta (the seam's faces pair up).
+  gen::GenerateOptions options;
+  options.flow = "wavy-vortex";
+  options.resolution = std::array<int, 3>{8, 64, 16};
+  const mesh::HexMesh m = gen::generateMesh(options);
+  const std::size_t interior = expectSameAsReference(m);
+  // Radial, azimuthal (closed ring: 64 faces per ring) and axial interior faces of 8 x 64 x 16 cells.
+  EXPECT_EQ(interior, std::size_t(7 * 64 * 16 + 8 * 64 * 16 + 8 * 64 * 15));
+}
+
+TEST(FaceTopology, DegenerateAndNonManifoldMeshesBehaveAsTheReference) {
+  // Collapsed nodes: faces with repeated nodes (a wedge-like cell, a face collapsed to an edge).
+  mesh::HexMesh collapsed = gridMesh(6, 5, 4);
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 30; ++k) {
+    mesh::Hex& hex = collapsed.cells[rng() % collapsed.cells.size()];
+    hex[rng() % 8] = hex[rng() % 8];
+  }
+  expectSameAsReference(collapsed);
+  // A cell whose eight nodes are one node: every face is the same degenerate face.
+  mesh::HexMesh point = gridMesh(3, 3, 3);
+  point.cells[13].fill(point.cells[13][0]);
+  expectSameAsReference(point);
+  // Three cells on a face, far apart in a shuffled mesh: the same (smallest) offender is named.
+  mesh::HexMesh tripled = shuffled(gridMesh(30, 30, 20), 5);
+  tripled.cells.push_back(tripled.cells[17000]);
+  tripled.cells.push_back(tripled.cells[4]);
+  tripled.cells.push_back(tripled.cells[4]);
+  expectSameAsReference(tripled);
+  // Duplicate pairs are legal: both copies see each other through all six faces.
+  mesh::HexMesh doubled = gridMesh(4, 4, 4);
+  doubled.cells.push_back(doubled.cells[21]);
+  expectSameAsReference(doubled);
+  // A node no cell uses, and nodes used only by a far bin.
+  mesh::HexMesh sparse = gridMesh(2, 2, 2);
+  sparse.points.resize(20000, Vec3f(9.0f, 9.0f, 9.0f));
+  sparse.cells[3][6] = 19999;
+  expectSameAsReference(sparse);
+}
+
 TEST(FaceTopology, ManyCopiesOfOneHexAreRejectedInLinearithmicTime) {
   // Issue 13: one hex repeated 32,000 times put 96,000 faces in one bucket; comparing them pairwise
   // took 104 s before the error. Sorted runs take milliseconds.

@@ -2,11 +2,20 @@
 /// \file Face-neighbour table of a hex mesh: for each of the 6 faces of each cell (numbered as in
 /// kHexFaces, hex_intersect.h: 0 = x-, 1 = x+, 2 = y-, 3 = y+, 4 = z-, 5 = z+ in parametric terms)
 /// the cell on the other side and that cell's number for the same face, or "boundary". Two faces
-/// match when they have the same four nodes. Built in O(N) passes (faces bucketed by their lowest
-/// node, matched within buckets in parallel); deterministic.
+/// match when they have the same four nodes.
+///
+/// Built by a parallel two-level counting sort of the faces by their lowest node (a coarse pass
+/// into bins of consecutive nodes, per fixed chunk of cells; then, per bin, a fine pass by node
+/// in a cache-sized scratch), the faces of one node sorted by their other three nodes and face
+/// index, equal faces paired in one pass. Every step works on pieces whose boundaries depend on
+/// the mesh alone, and what is matched depends only on the sorted keys, so the table is the same
+/// for any thread count. Extra memory while building: one entry per cell and bin its faces'
+/// lowest nodes fall in (about two per cell, 4 bytes each below 2^26 cells, else 8), a
+/// chunk-by-bin histogram of at most 2^22 counts and a cache-sized scratch per thread.
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "vrf/mesh/hex_mesh.h"
@@ -22,12 +31,20 @@ struct CellFace {
   std::uint8_t face = 0;  ///< 0..5.
 };
 
+/// How the table is built (the result does not depend on it).
+struct FaceTopologyOptions {
+  /// Use 64-bit bin entries even where 32 bits would do (a mesh of 2^26 cells or more needs
+  /// them; tests force them on small meshes).
+  bool wideEntries = false;
+};
+
 /// The face-neighbour table and the list of boundary faces.
 class FaceTopology {
  public:
   /// Builds the table. Throws InputError ("mesh: cell C face F: ...") if a face is shared by more
-  /// than two cells, which a conforming hex mesh never does.
-  explicit FaceTopology(const mesh::HexMesh& mesh);
+  /// than two cells, which a conforming hex mesh never does; C, F is the smallest face that is a
+  /// third (in face-index order) on its four nodes.
+  explicit FaceTopology(const mesh::HexMesh& mesh, const FaceTopologyOptions& options = {});
 
   /// The cell across face `face` of `cell`, or kNoCell on the boundary.
   mesh::CellId neighbour(mesh::CellId cell, unsigned face) const {
@@ -45,8 +62,11 @@ class FaceTopology {
   std::size_t memoryBytes() const;
 
  private:
-  std::vector<mesh::CellId> neighbourCell_;  ///< 6 per cell.
-  std::vector<std::uint8_t> neighbourFace_;  ///< 6 per cell.
+  std::size_t faceCount_ = 0;
+  // Arrays rather than vectors: every entry is written once by the parallel matching, so the
+  // serial zero-fill a vector would do first is skipped.
+  std::unique_ptr<mesh::CellId[]> neighbourCell_;  ///< 6 per cell.
+  std::unique_ptr<std::uint8_t[]> neighbourFace_;  ///< 6 per cell.
   std::vector<CellFace> boundary_;
   std::size_t interiorFaces_ = 0;
 };
