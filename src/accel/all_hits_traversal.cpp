@@ -1,6 +1,7 @@
 #include "vrf/accel/all_hits_traversal.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -109,6 +110,14 @@ bool clipToMesh(const CellGeometry& geometry, const Ray& ray, double& t0, double
 
 }  // namespace
 
+TraversalBuildTimes& TraversalBuildTimes::operator+=(const TraversalBuildTimes& other) {
+  triangleCodes += other.triangleCodes;
+  faceTopology += other.faceTopology;
+  boundaryBvh += other.boundaryBvh;
+  cellBvh += other.cellBvh;
+  return *this;
+}
+
 TraversalStats& TraversalStats::operator+=(const TraversalStats& other) {
   rays += other.rays;
   intervals += other.intervals;
@@ -121,8 +130,10 @@ TraversalStats& TraversalStats::operator+=(const TraversalStats& other) {
 
 AllHitsTraversal::AllHitsTraversal(std::shared_ptr<const CellGeometry> geometry, BvhQuality quality)
     : geometry_(std::move(geometry)) {
+  const auto start = std::chrono::steady_clock::now();
   bvh_ = std::make_unique<BoxBvh>(static_cast<std::uint32_t>(geometry_->cellCount()), cellBounds,
                                   geometry_.get(), quality);
+  cellBvhSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Mean cell size from the bounds volume; 8 cells deep is a good first window for rays that
   // stop early, and doubling keeps long rays at O(log) windows.
   const Vec3d size = (geometry_->bounds().upper - geometry_->bounds().lower).cast<double>();

@@ -23,19 +23,20 @@ FaceTopology timedTopology(const mesh::HexMesh& mesh, double& seconds) {
   return topology;
 }
 
-/// Boundary triangle `prim`: triangle prim % 2 of boundary face prim / 2.
+/// Boundary face `prim` of the BVH: both its triangles (boundary triangles 2 prim and 2 prim + 1).
+/// One primitive per face rather than per triangle halves the BVH's primitives, its build time
+/// and its memory; the visitor tests both triangles, so the same triangles are found.
 struct BoundaryScene {
   const CellGeometry* geometry;
   const FaceTopology* topology;
 };
 
-Bounds3f boundaryTriangleBounds(const void* user, std::uint32_t prim) {
+Bounds3f boundaryFaceBounds(const void* user, std::uint32_t prim) {
   const auto& scene = *static_cast<const BoundaryScene*>(user);
-  const CellFace& face = scene.topology->boundaryFaces()[prim / 2];
-  const SortedTriangle tri = scene.geometry->triangle(face.cell, face.face, prim % 2);
+  const CellFace& face = scene.topology->boundaryFaces()[prim];
   const mesh::Hex& nodes = scene.geometry->cell(face.cell);
   Bounds3f box;
-  for (std::uint8_t local : {tri.a, tri.b, tri.c}) box.extend(scene.geometry->point(nodes[local]));
+  for (std::uint8_t local : kHexFaces[face.face]) box.extend(scene.geometry->point(nodes[local]));
   return box;
 }
 
@@ -55,8 +56,9 @@ struct EntrySearch {
   std::uint32_t exitPrim = 0;
 };
 
-double visitBoundaryTriangle(void* user, std::uint32_t prim, double tFar) {
-  auto& s = *static_cast<EntrySearch*>(user);
+/// Tests boundary triangle `prim` (triangle prim % 2 of boundary face prim / 2) and keeps it if
+/// it is the closest entering or exiting hit so far.
+void testBoundaryTriangle(EntrySearch& s, std::uint32_t prim) {
   const CellFace& face = s.topology->boundaryFaces()[prim / 2];
   const SortedTriangle tri = s.geometry->triangle(face.cell, face.face, prim % 2);
   const mesh::Hex& nodes = s.geometry->cell(face.cell);
@@ -65,23 +67,27 @@ double visitBoundaryTriangle(void* user, std::uint32_t prim, double tFar) {
   const ShearedVertex c = shearVertex(*s.ray, s.geometry->point(nodes[tri.c]));
   double t = 0.0;
   bool exiting = false;
-  if (!intersectSortedTriangle(a, b, c, tri.odd, t, exiting)) return tFar;
-  if (t < s.tLow - s.tolerance) return tFar;
+  if (!intersectSortedTriangle(a, b, c, tri.odd, t, exiting)) return;
+  if (t < s.tLow - s.tolerance) return;
   if (exiting) {
-    if (s.enteringOnly) return tFar;
+    if (s.enteringOnly) return;
     if (t < s.exitT || (t == s.exitT && prim < s.exitPrim)) {
       s.exitT = t;
       s.exitPrim = prim;
     }
   } else {
-    if (std::find(s.excluded, s.excluded + s.excludedCount, prim) != s.excluded + s.excludedCount) {
-      return tFar;
-    }
+    if (std::find(s.excluded, s.excluded + s.excludedCount, prim) != s.excluded + s.excludedCount) return;
     if (t < s.enterT || (t == s.enterT && prim < s.enterPrim)) {
       s.enterT = t;
       s.enterPrim = prim;
     }
   }
+}
+
+double visitBoundaryFace(void* user, std::uint32_t prim, double tFar) {
+  auto& s = *static_cast<EntrySearch*>(user);
+  testBoundaryTriangle(s, 2 * prim);
+  testBoundaryTriangle(s, 2 * prim + 1);
   // Keep hits within the tie tolerance of the best one: which of them wins must not depend on
   // the order Embree visits them in.
   const double best = std::min(s.enterT, s.exitT);
@@ -92,13 +98,16 @@ double visitBoundaryTriangle(void* user, std::uint32_t prim, double tFar) {
 
 FaceWalkTraversal::FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry)
     : geometry_(std::move(geometry)), topology_(timedTopology(geometry_->mesh(), topologySeconds_)) {
-  const std::size_t triangles = topology_.boundaryFaces().size() * 2;
-  if (triangles == 0 || triangles > std::numeric_limits<std::uint32_t>::max()) {
-    throw InternalError("face walk: unusable boundary triangle count " + std::to_string(triangles));
+  // Boundary triangles are numbered 2 face + which in 32 bits (the entry search's prims).
+  const std::size_t faces = topology_.boundaryFaces().size();
+  if (faces == 0 || faces > std::numeric_limits<std::uint32_t>::max() / 2) {
+    throw InternalError("face walk: unusable boundary face count " + std::to_string(faces));
   }
   const BoundaryScene scene{geometry_.get(), &topology_};
-  boundary_ = std::make_unique<BoxBvh>(static_cast<std::uint32_t>(triangles),
-                                       boundaryTriangleBounds, &scene, BvhQuality::High);
+  const auto start = std::chrono::steady_clock::now();
+  boundary_ = std::make_unique<BoxBvh>(static_cast<std::uint32_t>(faces), boundaryFaceBounds, &scene,
+                                       BvhQuality::High);
+  boundaryBvhSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 FaceWalkTraversal::~FaceWalkTraversal() = default;
@@ -186,7 +195,7 @@ void FaceWalkTraversal::intervals(const Ray& ray, IntervalSink& sink, TraversalS
     EntrySearch search{geometry_.get(), &topology_, &sheared, t, geometry_->tieTolerance(t),
                        outside, entered, enteredCount};
     ++stats.entrySearches;
-    boundary_->traverse(ray, t - search.tolerance, tEnd, visitBoundaryTriangle, &search);
+    boundary_->traverse(ray, t - search.tolerance, tEnd, visitBoundaryFace, &search);
     if (!outside && search.exitT < search.enterT - search.tolerance) {
       // The first boundary crossing leaves the mesh: the ray starts inside. The stretch up to
       // that exit has no boundary crossing, so the all-hits traversal covers it exactly.

@@ -204,6 +204,10 @@ class DistributedFrameSource final : public FrameSource {
     std::array<double, 7> times{t.load, t.pipeline, t.bvh, t.render, t.composite, t.write, t.total};
     comm_.allreduce(times, parallel::ReduceOp::Max);
     t = PhaseTimes{times[0], times[1], times[2], times[3], times[4], times[5], times[6]};
+    accel::TraversalBuildTimes& b = report.traversalBuildTimes;
+    std::array<double, 4> steps{b.triangleCodes, b.faceTopology, b.boundaryBvh, b.cellBvh};
+    comm_.allreduce(steps, parallel::ReduceOp::Max);
+    b = accel::TraversalBuildTimes{steps[0], steps[1], steps[2], steps[3]};
     std::array<std::uint64_t, 3> counts{report.totals.traversal.intervals, report.totals.samples,
                                         report.totals.newtonFailures};
     comm_.allreduce(counts, parallel::ReduceOp::Sum);

@@ -294,6 +294,12 @@ void writeTimings(const RenderReport& report, int frames, OutputPlan& plan, std:
       {"times",
        {{"load", t.load}, {"pipeline", t.pipeline}, {"bvh", t.bvh}, {"render", t.render}, {"composite", t.composite},
         {"write", t.write}, {"total", t.total}}},
+      // The steps of times.bvh (each the slowest rank's): triangle codes, face table, BVHs.
+      {"bvh_steps",
+       {{"triangle_codes", report.traversalBuildTimes.triangleCodes},
+        {"face_topology", report.traversalBuildTimes.faceTopology},
+        {"boundary_bvh", report.traversalBuildTimes.boundaryBvh},
+        {"cell_bvh", report.traversalBuildTimes.cellBvh}}},
       {"peak_rss_bytes", report.peakResidentBytes},
       {"bytes_sent", sent},
       {"bytes_sent_load", report.loadBytesSent},
@@ -368,6 +374,7 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
         traversal.reset();
         if (!mesh.cells.empty()) traversal = accel::makeCellTraversal(mesh, scene.sampling.traversal);
         report.times.bvh += secondsSince(start);
+        if (traversal) report.traversalBuildTimes += traversal->buildTimes();
         report.accelBytes = traversal ? traversal->memoryBytes() : 0;
         ++report.traversalBuilds;
       }

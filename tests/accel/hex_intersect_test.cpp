@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 namespace vrf::accel {
@@ -211,6 +212,96 @@ TEST(HexIntersect, DiagonalMaskNamesTheEdgeBothTrianglesOfAFaceShare) {
       EXPECT_TRUE(has(t0, d0) && has(t0, d1) && has(t1, d0) && has(t1, d1)) << "cell " << c << " face " << face;
     }
   }
+}
+
+/// The rank code as the pairwise comparison before issue 15 computed it (the reference): corner
+/// j comes before corner i by x, then y, then z (float comparison), then global id or index,
+/// then corner number.
+std::uint32_t referenceRankCode(const mesh::HexMesh& mesh, mesh::CellId cell) {
+  const mesh::Hex& nodes = mesh.cells[cell];
+  const bool global = mesh.globalNodeIds.size() == mesh.points.size();
+  const auto before = [&](unsigned j, unsigned i) {
+    const Vec3f& a = mesh.points[nodes[j]];
+    const Vec3f& b = mesh.points[nodes[i]];
+    for (int axis = 0; axis < 3; ++axis)
+      if (a[axis] != b[axis]) return a[axis] < b[axis];
+    const std::int64_t kj = global ? mesh.globalNodeIds[nodes[j]] : static_cast<std::int64_t>(nodes[j]);
+    const std::int64_t ki = global ? mesh.globalNodeIds[nodes[i]] : static_cast<std::int64_t>(nodes[i]);
+    return kj < ki || (kj == ki && j < i);
+  };
+  std::uint32_t code = 0;
+  for (unsigned i = 0; i < 8; ++i) {
+    std::uint32_t rank = 0;
+    for (unsigned j = 0; j < 8; ++j) rank += j != i && before(j, i) ? 1u : 0u;
+    code |= rank << (3u * i);
+  }
+  return code;
+}
+
+/// Expects every triangle and diagonal of every cell of `g` to be those of the reference ranks.
+void expectReferenceTriangleCodes(const mesh::HexMesh& m) {
+  const CellGeometry g(m);
+  std::size_t mismatches = 0;
+  for (mesh::CellId c = 0; c < m.cells.size(); ++c) {
+    const std::uint32_t ranks = referenceRankCode(m, c);
+    unsigned mask = 0;
+    for (unsigned face = 0; face < 6; ++face) {
+      mask |= (faceSplitCorner(ranks, face) & 1u) << face;
+      for (unsigned which = 0; which < 2; ++which) {
+        const SortedTriangle want = faceTriangle(ranks, face, which), got = g.triangle(c, face, which);
+        mismatches += want.a != got.a || want.b != got.b || want.c != got.c || want.odd != got.odd ? 1 : 0;
+      }
+    }
+    mismatches += g.diagonalMask(c) != mask ? 1 : 0;
+  }
+  EXPECT_EQ(mismatches, 0u);
+}
+
+TEST(HexIntersect, TriangleCodesEqualThoseOfThePairwiseNodeOrder) {
+  // Coordinates from a small set, so that corners often tie in x, in x and y, or in all three
+  // (repeated positions, degenerate cells); signed zeros, denormals and NaNs among them (the
+  // bounds skip NaNs; an infinite coordinate is refused before the codes).
+  const float values[] = {-1.0f, -0.0f, 0.0f, 0.5f, 1.0f, 1e-40f, -1e-40f, 3.0f, 2.0f,
+                          std::numeric_limits<float>::quiet_NaN()};
+  std::mt19937_64 rng(21);
+  for (int variant = 0; variant < 3; ++variant) {
+    mesh::HexMesh m;
+    for (int n = 0; n < 400; ++n) {
+      const std::size_t range = variant == 0 ? 9 : 10;  // variant 0: no NaNs
+      m.points.emplace_back(values[rng() % range], values[rng() % range], values[rng() % range]);
+    }
+    for (int c = 0; c < 20000; ++c) {
+      mesh::Hex h{};
+      for (mesh::NodeId& node : h) node = static_cast<mesh::NodeId>(rng() % m.points.size());
+      if (c % 7 == 0) h[rng() % 8] = h[rng() % 8];  // a repeated node
+      m.cells.push_back(h);
+    }
+    if (variant == 2) {  // ties broken by global ids, here in the reverse of the index order
+      for (std::size_t n = 0; n < m.points.size(); ++n) m.globalNodeIds.push_back(1000 - static_cast<std::int64_t>(n));
+    }
+    SCOPED_TRACE(variant);
+    expectReferenceTriangleCodes(m);
+  }
+  // A regular jittered grid too: the common case, no ties.
+  mesh::HexMesh grid;
+  std::uniform_real_distribution<float> jitter(-0.2f, 0.2f);
+  const int n = 12;
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i)
+        grid.points.emplace_back(static_cast<float>(i) + jitter(rng), static_cast<float>(j) + jitter(rng),
+                                 static_cast<float>(k) + jitter(rng));
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        mesh::Hex h{};
+        for (int c = 0; c < 8; ++c) {
+          const auto& o = mesh::kHexCorner[c];
+          h[c] = static_cast<mesh::NodeId>((i + o[0]) + (n + 1) * ((j + o[1]) + (n + 1) * (k + o[2])));
+        }
+        grid.cells.push_back(h);
+      }
+  expectReferenceTriangleCodes(grid);
 }
 
 }  // namespace

@@ -31,12 +31,16 @@ class AllHitsTraversal final : public CellTraversal {
 
   std::size_t memoryBytes() const override;
   double buildSeconds() const override { return bvh_->buildSeconds(); }
+  TraversalBuildTimes buildTimes() const override {
+    return {geometry_->buildSeconds(), 0.0, 0.0, cellBvhSeconds_};
+  }
   const char* name() const override { return "all-hits"; }
 
  private:
   std::shared_ptr<const CellGeometry> geometry_;
   std::unique_ptr<BoxBvh> bvh_;
   double firstWindow_ = 0.0;  ///< Length of the first depth window (about 8 cells).
+  double cellBvhSeconds_ = 0.0;  ///< Wall seconds of the whole BVH construction.
 };
 
 /// The reference: every cell against every ray, sorted. For tests on small meshes only.
@@ -51,6 +55,7 @@ class BruteForceTraversal final : public CellTraversal {
 
   std::size_t memoryBytes() const override { return geometry_->memoryBytes(); }
   double buildSeconds() const override { return 0.0; }
+  TraversalBuildTimes buildTimes() const override { return {geometry_->buildSeconds(), 0.0, 0.0, 0.0}; }
   const char* name() const override { return "brute-force"; }
 
  private:

@@ -44,6 +44,17 @@ struct TraversalStats {
   TraversalStats& operator+=(const TraversalStats& other);
 };
 
+/// Wall seconds of the steps that built a traversal (zero for a step it does not have).
+struct TraversalBuildTimes {
+  double triangleCodes = 0.0;  ///< Per-cell triangle codes (CellGeometry), shared by every traversal.
+  double faceTopology = 0.0;   ///< Face-neighbour table (face walk).
+  double boundaryBvh = 0.0;    ///< BVH over the boundary faces (face walk).
+  double cellBvh = 0.0;        ///< BVH over all cell boxes (all-hits; the face walk's fallback, once built).
+
+  /// Adds another build's steps (a job that rebuilds the traversal for a timestep).
+  TraversalBuildTimes& operator+=(const TraversalBuildTimes& other);
+};
+
 /// Produces the ordered cell intervals of rays. One virtual call per ray; none per sample.
 class CellTraversal {
  public:
@@ -63,6 +74,8 @@ class CellTraversal {
   virtual std::size_t memoryBytes() const = 0;
   /// Seconds spent building them.
   virtual double buildSeconds() const = 0;
+  /// The same per step; a traversal that reports no steps returns zeros.
+  virtual TraversalBuildTimes buildTimes() const { return {}; }
   /// Short name for logs and benchmarks ("face-walk", "all-hits", "brute-force").
   virtual const char* name() const = 0;
 };

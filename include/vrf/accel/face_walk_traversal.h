@@ -38,8 +38,8 @@ class FaceWalkTraversal final : public CellTraversal {
   const FaceTopology& topology() const { return topology_; }
   /// Seconds spent on the face-neighbour table.
   double topologySeconds() const { return topologySeconds_; }
-  /// Seconds spent on the boundary BVH.
-  double boundaryBvhSeconds() const { return boundary_->buildSeconds(); }
+  /// Seconds spent on the boundary BVH (its whole construction).
+  double boundaryBvhSeconds() const { return boundaryBvhSeconds_; }
   /// Bytes of the boundary BVH alone.
   std::size_t boundaryBvhBytes() const { return boundary_->memoryBytes(); }
   /// The fallback (built now if it was not yet).
@@ -48,7 +48,12 @@ class FaceWalkTraversal final : public CellTraversal {
   /// Bytes of the table, the rank codes and the boundary BVH (plus the fallback once built).
   std::size_t memoryBytes() const override;
   /// Seconds for the table and the boundary BVH.
-  double buildSeconds() const override { return topologySeconds_ + boundary_->buildSeconds(); }
+  double buildSeconds() const override { return topologySeconds_ + boundaryBvhSeconds_; }
+  /// The triangle codes, the table and the boundary BVH; the fallback is built on demand while
+  /// rendering and counted there.
+  TraversalBuildTimes buildTimes() const override {
+    return {geometry_->buildSeconds(), topologySeconds_, boundaryBvhSeconds_, 0.0};
+  }
   const char* name() const override { return "face-walk"; }
 
  private:
@@ -62,6 +67,7 @@ class FaceWalkTraversal final : public CellTraversal {
   double topologySeconds_ = 0.0;  // before topology_: set while topology_ is built
   FaceTopology topology_;
   std::unique_ptr<BoxBvh> boundary_;
+  double boundaryBvhSeconds_ = 0.0;
   mutable std::once_flag fallbackOnce_;
   mutable std::unique_ptr<AllHitsTraversal> fallback_;
 };

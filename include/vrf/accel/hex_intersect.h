@@ -174,12 +174,15 @@ class CellGeometry {
   double tieTolerance(double t) const { return kTieTolerance * (extent_ + std::abs(t)); }
   /// Bytes of the data this object adds to the mesh.
   std::size_t memoryBytes() const { return triangleCodes_.size() * sizeof(triangleCodes_[0]); }
+  /// Wall seconds the constructor took (the triangle codes).
+  double buildSeconds() const { return buildSeconds_; }
 
  private:
   const mesh::HexMesh* mesh_;
   std::vector<std::array<std::uint64_t, 2>> triangleCodes_;
   Bounds3f bounds_;
   double extent_ = 0.0;
+  double buildSeconds_ = 0.0;
 };
 
 /// Watertight ray-triangle test on vertices A, B, C in key order. On a hit sets t (the ray

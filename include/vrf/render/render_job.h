@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "vrf/accel/cell_traversal.h"
 #include "vrf/mesh/mesh_validation.h"
 #include "vrf/parallel/communicator.h"
 #include "vrf/render/scene.h"
@@ -42,6 +43,7 @@ struct RenderReport {
   FrameStats totals;          ///< Summed over frames.
   std::size_t cells = 0, nodes = 0;
   std::size_t accelBytes = 0;  ///< Bytes of the traversal structures (this rank).
+  accel::TraversalBuildTimes traversalBuildTimes;  ///< The steps of times.bvh, summed over builds.
   int traversalBuilds = 0;     ///< Times the traversal was built: once unless a timestep's geometry changed.
   int threads = 1;             ///< Threads per rank.
   int ranks = 1;
