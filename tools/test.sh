@@ -59,7 +59,7 @@ echo "asan: ${#asan_tests[@]} test programs passed"
 # must be reported, or the stage proves nothing.
 cmake --preset tsan >/dev/null
 tsan_tests=(thread_determinism_test local_communicator_test binary_swap_test cell_exchange_test
-            domain_loading_test gradient_test)
+            domain_loading_test gradient_test face_topology_test vtu_reader_test)
 cmake --build --preset tsan -j "$(nproc)" --target tsan_race_canary "${tsan_tests[@]}"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tools/tsan.supp"
 if build/tsan/tests/tsan_race_canary > build/tsan/race_canary.log 2>&1 ||
@@ -70,7 +70,10 @@ if build/tsan/tests/tsan_race_canary > build/tsan/race_canary.log 2>&1 ||
 fi
 for t in "${tsan_tests[@]}"; do
   echo "tsan: $t"
-  "build/tsan/tests/$t" --gtest_brief=1
+  # The reader's threaded cases: the parallel decoding (the rest of its cases run one thread).
+  filter='*'
+  [ "$t" = vtu_reader_test ] && filter='*Parallel*'
+  "build/tsan/tests/$t" --gtest_brief=1 --gtest_filter="$filter"
 done
 unset TSAN_OPTIONS
 echo "tsan: the canary's race reported; ${#tsan_tests[@]} test programs race-free"
