@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/json_file.h"
 #include "support/run_command.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/image/exr.h"
@@ -71,7 +72,6 @@ std::vector<std::string> errorLines(const std::string& text) {
   return lines;
 }
 
-nlohmann::json readJson(const fs::path& file) { return nlohmann::json::parse(vrf::readWholeFile(file)); }
 
 /// One camera/model configuration of the small Taylor-vortex scene.
 struct View {
@@ -284,11 +284,11 @@ TEST_F(PartitionedInput, TimestepSequenceEqualsOneProcessPerFrameAndBuildsTheTra
       EXPECT_GT(maxAbsDifference(serial, dir_ / "seq_serial_0000.exr"), 1e-3);
     }
   }
-  const nlohmann::json timings = readJson(dir_ / "seq_mpi.json");
+  const nlohmann::json timings = vrf::test::readJsonFile(dir_ / "seq_mpi.json");
   EXPECT_EQ(timings["ranks"], 2);
   EXPECT_EQ(timings["frames"], 3);
   EXPECT_EQ(timings["traversal_builds"], 1);
-  EXPECT_EQ(readJson(dir_ / "seq_serial.json")["traversal_builds"], 1);
+  EXPECT_EQ(vrf::test::readJsonFile(dir_ / "seq_serial.json")["traversal_builds"], 1);
 }
 
 TEST_F(PartitionedInput, TimestepWithAnotherMeshIsRefusedOnceLikeInOneProcess) {
@@ -329,7 +329,7 @@ TEST(DistributedRenderMemory, PerRankPeakShrinksWithTheRankCount) {
                                        "image.width=8", "--set", "image.height=8", "-o", (dir / (tag + ".exr")).string(),
                                        "--timings", timings.string()});
     EXPECT_EQ(result.exitCode, 0) << result.err;
-    return readJson(timings)["peak_rss_bytes"].get<std::vector<double>>();
+    return vrf::test::readJsonFile(timings)["peak_rss_bytes"].get<std::vector<double>>();
   };
   const std::vector<double> idle1 = peaks("4,20,6", 1), idle4 = peaks("4,20,6", 4);
   const std::vector<double> big1 = peaks("20,200,50", 1), big4 = peaks("20,200,50", 4);

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/exr_attribute.h"
+#include "support/json_file.h"
 #include "support/run_command.h"
 #include "support/temp_directory.h"
 #include "vrf/image/exr.h"
@@ -25,20 +27,6 @@ const fs::path kData = fs::path(VRF_TEST_SOURCE_DIR) / "data";
 
 void writeText(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
-nlohmann::json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return nlohmann::json::parse(text.str());
-}
-
-std::string timeOf(const fs::path& exr) {
-  image::ExrAttributes attributes;
-  image::readExr(exr, &attributes);
-  const auto time = attributes.find("vrf/time");
-  return time == attributes.end() ? "<none>" : time->second;
-}
-
 std::vector<std::string> renderArgs(const fs::path& input, const fs::path& output) {
   return {"render", "--input", input.string(), "-o", output.string(), "--set", "image.width=16", "--set",
           "image.height=16", "--set", "image.png=false", "--threads", "1", "--quiet"};
@@ -50,11 +38,11 @@ TEST(SeriesCli, RendersTheParaViewPvdFrameByFrameWithItsTimes) {
   args.insert(args.end(), {"--timings", (dir / "t.json").string()});
   const auto result = runVrf(args);
   ASSERT_EQ(result.exitCode, 0) << result.err;
-  EXPECT_EQ(timeOf(dir / "out_0000.exr"), "0");
-  EXPECT_EQ(timeOf(dir / "out_0001.exr"), "0.5");
-  EXPECT_EQ(timeOf(dir / "out_0002.exr"), "1.25");
+  EXPECT_EQ(test::exrAttribute(dir / "out_0000.exr", "vrf/time"), "0");
+  EXPECT_EQ(test::exrAttribute(dir / "out_0001.exr", "vrf/time"), "0.5");
+  EXPECT_EQ(test::exrAttribute(dir / "out_0002.exr", "vrf/time"), "1.25");
   EXPECT_FALSE(fs::exists(dir / "out_0003.exr"));
-  const nlohmann::json timings = readJson(dir / "t.json");
+  const nlohmann::json timings = test::readJsonFile(dir / "t.json");
   EXPECT_EQ(timings["frames"], 3);
   EXPECT_EQ(timings["traversal_builds"], 1);  // the three files share one mesh
 }
@@ -66,14 +54,14 @@ TEST(SeriesCli, FramesSelectsARangeAndOutputsKeepTheirNumbers) {
   const auto result = runVrf(args);
   ASSERT_EQ(result.exitCode, 0) << result.err;
   EXPECT_FALSE(fs::exists(dir / "out_0000.exr"));
-  EXPECT_EQ(timeOf(dir / "out_0001.exr"), "0.5");
-  EXPECT_EQ(timeOf(dir / "out_0002.exr"), "1.25");
-  EXPECT_EQ(readJson(dir / "t.json")["frames"], 2);
+  EXPECT_EQ(test::exrAttribute(dir / "out_0001.exr", "vrf/time"), "0.5");
+  EXPECT_EQ(test::exrAttribute(dir / "out_0002.exr", "vrf/time"), "1.25");
+  EXPECT_EQ(test::readJsonFile(dir / "t.json")["frames"], 2);
   // One frame of the sequence still carries its number; a step picks every S-th frame.
   args = renderArgs(kData / "real/pvd/box_series.pvd", dir / "one.exr");
   args.insert(args.end(), {"--frames", "-1"});
   ASSERT_EQ(runVrf(args).exitCode, 0);
-  EXPECT_EQ(timeOf(dir / "one_0002.exr"), "1.25");
+  EXPECT_EQ(test::exrAttribute(dir / "one_0002.exr", "vrf/time"), "1.25");
   EXPECT_FALSE(fs::exists(dir / "one.exr"));
   args = renderArgs(kData / "real/pvd/box_series.pvd", dir / "step.exr");
   args.insert(args.end(), {"--frames", "::2"});
@@ -99,7 +87,7 @@ TEST(SeriesCli, FramesAlsoSelectsTimestepsAndOrbits) {
   EXPECT_TRUE(fs::exists(dir / "o_0001.exr"));
   EXPECT_TRUE(fs::exists(dir / "o_0002.exr"));
   EXPECT_FALSE(fs::exists(dir / "o_0003.exr"));
-  EXPECT_EQ(timeOf(dir / "o_0001.exr"), "<none>");  // only a time series has times
+  EXPECT_EQ(test::exrAttribute(dir / "o_0001.exr", "vrf/time"), "<none>");  // only a time series has times
 }
 
 TEST(SeriesCli, RendersFoamToVtkVtmSeries) {
@@ -108,10 +96,10 @@ TEST(SeriesCli, RendersFoamToVtkVtmSeries) {
   args.insert(args.end(), {"--set", "input.velocity_array=U", "--timings", (dir / "t.json").string()});
   const auto result = runVrf(args);
   ASSERT_EQ(result.exitCode, 0) << result.err;
-  EXPECT_EQ(timeOf(dir / "cavity_0000.exr"), "0");
-  EXPECT_EQ(timeOf(dir / "cavity_0001.exr"), "0.01");
-  EXPECT_EQ(timeOf(dir / "cavity_0002.exr"), "0.02");
-  EXPECT_EQ(readJson(dir / "t.json")["traversal_builds"], 1);
+  EXPECT_EQ(test::exrAttribute(dir / "cavity_0000.exr", "vrf/time"), "0");
+  EXPECT_EQ(test::exrAttribute(dir / "cavity_0001.exr", "vrf/time"), "0.01");
+  EXPECT_EQ(test::exrAttribute(dir / "cavity_0002.exr", "vrf/time"), "0.02");
+  EXPECT_EQ(test::readJsonFile(dir / "t.json")["traversal_builds"], 1);
 }
 
 TEST(SeriesCli, TheTraversalIsRebuiltOnlyWhenTheMeshChanges) {
@@ -125,11 +113,11 @@ TEST(SeriesCli, TheTraversalIsRebuiltOnlyWhenTheMeshChanges) {
   args.insert(args.end(), {"--timings", (dir / "t.json").string()});
   const auto result = runVrf(args);
   ASSERT_EQ(result.exitCode, 0) << result.err;
-  const nlohmann::json timings = readJson(dir / "t.json");
+  const nlohmann::json timings = test::readJsonFile(dir / "t.json");
   EXPECT_EQ(timings["frames"], 4);
   EXPECT_EQ(timings["traversal_builds"], 2);
   EXPECT_EQ(timings["cells"], 80);  // the last frame's mesh: 5 x 4 x 4
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(timeOf(dir / ("out_000" + std::to_string(i) + ".exr")), std::to_string(i + 1));
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(test::exrAttribute(dir / ("out_000" + std::to_string(i) + ".exr"), "vrf/time"), std::to_string(i + 1));
 }
 
 TEST(SeriesCli, HostileEntriesAreOneLineErrorsBeforeAnyFrame) {

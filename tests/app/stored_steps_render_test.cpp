@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "fixtures/stored_step_files.h"
+#include "support/exr_attribute.h"
+#include "support/json_file.h"
 #include "support/file_text.h"
 #include "support/run_command.h"
 #include "support/temp_directory.h"
@@ -32,20 +34,6 @@ using test::runVrf;
 
 const std::vector<double> kTimes{0.0, 0.5, 1.25, 2.0};
 constexpr int kWidth = 24, kHeight = 20;
-
-nlohmann::json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return nlohmann::json::parse(text.str());
-}
-
-std::string timeOf(const fs::path& exr) {
-  image::ExrAttributes attributes;
-  image::readExr(exr, &attributes);
-  const auto time = attributes.find("vrf/time");
-  return time == attributes.end() ? "<none>" : time->second;
-}
 
 std::vector<std::string> renderArgs(const fs::path& input, const fs::path& output) {
   return {"render", "--input", input.string(), "-o", output.string(), "--set", "image.width=" + std::to_string(kWidth),
@@ -119,7 +107,7 @@ TEST(StoredStepsRender, EachStepIsAFrameEqualToThatStepRenderedAlone) {
     const auto result = runVrf(args);
     ASSERT_EQ(result.exitCode, 0) << result.err;
     EXPECT_FALSE(fs::exists(out));  // a sequence numbers its frames
-    const nlohmann::json timings = readJson(dir / (fixture.name + ".json"));
+    const nlohmann::json timings = test::readJsonFile(dir / (fixture.name + ".json"));
     EXPECT_EQ(timings["frames"], 4);
     EXPECT_EQ(timings["traversal_builds"], 1);  // one geometry for every step
     const std::vector<std::string> times{"0", "0.5", "1.25", "2"};
@@ -127,7 +115,7 @@ TEST(StoredStepsRender, EachStepIsAFrameEqualToThatStepRenderedAlone) {
     for (std::size_t k = 0; k < kTimes.size(); ++k) {
       SCOPED_TRACE(k);
       const fs::path frame = dir / (fixture.name + "_000" + std::to_string(k) + ".exr");
-      EXPECT_EQ(timeOf(frame), times[k]);
+      EXPECT_EQ(test::exrAttribute(frame, "vrf/time"), times[k]);
       frames.push_back(image::readExr(frame));
       EXPECT_GT(maxAlpha(frames.back()), 0.05f) << "the box covers part of the frame";
       EXPECT_EQ(differingPixels(frames.back(), renderStepAlone(fixture.file, k)), 0);
@@ -151,7 +139,7 @@ TEST(StoredStepsRender, FramesPicksStepsAndTheFramesKeepTheirNumbers) {
     EXPECT_FALSE(fs::exists(dir / (fixture.name + "_0003.exr")));
     for (std::size_t k : {1u, 2u}) {
       const fs::path frame = dir / (fixture.name + "_000" + std::to_string(k) + ".exr");
-      EXPECT_EQ(timeOf(frame), k == 1 ? "0.5" : "1.25");
+      EXPECT_EQ(test::exrAttribute(frame, "vrf/time"), k == 1 ? "0.5" : "1.25");
       EXPECT_EQ(differingPixels(image::readExr(frame), renderStepAlone(fixture.file, k)), 0) << k;
     }
   }
@@ -167,7 +155,7 @@ TEST(StoredStepsRender, AOneStepFileRendersOnePlainFrame) {
     const fs::path out = dir / (file.extension().string().substr(1) + ".exr");
     const auto result = runVrf(renderArgs(file, out));
     ASSERT_EQ(result.exitCode, 0) << result.err;
-    EXPECT_EQ(timeOf(out), "<none>");  // as before: the plain name, no time
+    EXPECT_EQ(test::exrAttribute(out, "vrf/time"), "<none>");  // as before: the plain name, no time
     EXPECT_FALSE(fs::exists(dir / (out.stem().string() + "_0000.exr")));
   }
 }
@@ -267,7 +255,7 @@ TEST(StoredStepsRender, AnEnsightGeometryOnTheTimeSetRebuildsTheTraversalWhenItC
   args.insert(args.end(), {"--timings", (dir / "t.json").string()});
   const auto result = runVrf(args);
   ASSERT_EQ(result.exitCode, 0) << result.err;
-  const nlohmann::json timings = readJson(dir / "t.json");
+  const nlohmann::json timings = test::readJsonFile(dir / "t.json");
   EXPECT_EQ(timings["frames"], 4);
   EXPECT_EQ(timings["traversal_builds"], 2);  // steps 0-2 share a geometry, step 3 brings its own
   for (std::size_t k = 0; k < kTimes.size(); ++k) {
@@ -285,10 +273,10 @@ TEST(StoredStepsRender, TwoRanksWriteTheOneProcessFrames) {
   args.insert(args.end(), {"--timings", (dir / "t.json").string()});
   const auto result = test::runMpi(2, args);
   ASSERT_EQ(result.exitCode, 0) << result.err;
-  EXPECT_EQ(readJson(dir / "t.json")["traversal_builds"], 1);
+  EXPECT_EQ(test::readJsonFile(dir / "t.json")["traversal_builds"], 1);
   for (std::size_t k = 0; k < kTimes.size(); ++k) {
     const fs::path frame = dir / ("mpi_000" + std::to_string(k) + ".exr");
-    EXPECT_EQ(timeOf(frame), k == 2 ? "1.25" : k == 3 ? "2" : k == 1 ? "0.5" : "0");
+    EXPECT_EQ(test::exrAttribute(frame, "vrf/time"), k == 2 ? "1.25" : k == 3 ? "2" : k == 1 ? "0.5" : "0");
     EXPECT_EQ(differingPixels(image::readExr(frame), renderStepAlone(dir / "box.exo", k)), 0) << k;
   }
 }

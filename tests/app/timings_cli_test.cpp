@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/json_file.h"
 #include "support/run_command.h"
 #include "support/temp_directory.h"
 
@@ -17,13 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::runVrf;
 
-nlohmann::json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return nlohmann::json::parse(text.str());
-}
-
 /// Renders `mesh` with `traversal` and returns the timings.
 nlohmann::json timingsOf(const fs::path& dir, const fs::path& mesh, const std::string& traversal) {
   const fs::path json = dir / (traversal + ".json");
@@ -32,7 +26,7 @@ nlohmann::json timingsOf(const fs::path& dir, const fs::path& mesh, const std::s
                               "--set", "sampling.traversal=" + traversal, "--threads", "2", "--quiet", "--timings",
                               json.string()});
   EXPECT_EQ(result.exitCode, 0) << result.err;
-  return readJson(json);
+  return test::readJsonFile(json);
 }
 
 TEST(TimingsCli, BvhStepsSplitTheTraversalBuild) {
