@@ -18,6 +18,7 @@
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/core/parallel.h"
 #include "vrf/gen/generator.h"
+#include "vrf/render/framing_points.h"
 #include "vrf/render/render_job.h"
 #include "vrf/render/volume_renderer.h"
 
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
   const vrf::render::PreparedField field = vrf::render::prepareField(mesh, scene, "bench");
   const double pipelineSeconds = seconds(start);
   const vrf::render::RenderParameters parameters = vrf::render::resolveParameters(scene, field);
-  const vrf::render::Camera camera(vrf::render::resolveCamera(scene, field.bounds, field.framingPoints), size, size);
+  const vrf::render::Camera camera(vrf::render::resolveCamera(scene, field.bounds, vrf::render::meshFramingPoints(mesh.points, field.bounds, nullptr)), size, size);
   const std::size_t fieldBytes = mesh.memoryBytes() + field.gradient.values.capacity() * sizeof(float);
 
   std::printf("scene: wavy-vortex %dx%dx%d = %zu cells, %zu nodes, %dx%d pixels, model %s, %d thread(s)\n", nr,

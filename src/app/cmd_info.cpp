@@ -150,7 +150,7 @@ nlohmann::json describeRender(const mesh::HexMesh& mesh, const std::string& file
   const bool framed = !scene.camera.automatic || !mesh.bounds().empty();
   const nlohmann::json camera =
       framed ? nlohmann::json::parse(interchange::vrfCameraJson(render::resolveCamera(
-                   scene, mesh.bounds(), render::framingPoints(render::framingOccupancy(mesh.points, mesh.bounds())))))
+                   scene, mesh.bounds(), render::meshFramingPoints(mesh.points, mesh.bounds(), nullptr))))
              : nlohmann::json(nullptr);
   // The velocity a render would read, by the renderer's own rule (field/velocity_array.h); when
   // there is none, or two candidates, the render's message instead.

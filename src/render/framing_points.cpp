@@ -79,4 +79,11 @@ std::vector<Vec3d> framingPoints(const FramingOccupancy& occupancy) {
   return points;
 }
 
+std::vector<Vec3d> meshFramingPoints(std::span<const Vec3f> points, const Bounds3f& bounds,
+                                     parallel::Communicator* communicator) {
+  FramingOccupancy occupancy = framingOccupancy(points, bounds);
+  if (communicator) mergeFramingOccupancy(occupancy, *communicator);
+  return framingPoints(occupancy);
+}
+
 }  // namespace vrf::render

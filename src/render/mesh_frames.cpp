@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "vrf/core/error.h"
+#include "vrf/render/framing_points.h"
 #include "vrf/render/render_job.h"
 #include "vrf/render/render_parameters.h"
 #include "vrf/render/work_budget.h"
@@ -25,7 +26,7 @@ MeshFrames::MeshFrames(const mesh::HexMesh& mesh, const SceneDesc& scene, const 
   checkWorkBudget(parameters, field_, scene_.image.width, scene_.image.height);
   traversal_ = accel::makeCellTraversal(mesh, scene_.sampling.traversal);
   renderer_.emplace(field_, *traversal_, parameters);
-  baseCamera_ = resolveCamera(scene_, field_.bounds, field_.framingPoints);
+  baseCamera_ = resolveCamera(scene_, field_.bounds, meshFramingPoints(mesh.points, field_.bounds, nullptr));
 }
 
 int MeshFrames::frameCount() const { return std::max(1, scene_.frames.orbitFrames); }

@@ -10,7 +10,6 @@
 #include "vrf/field/gradient.h"
 #include "vrf/mesh/cell_statistics.h"
 #include "vrf/parallel/collective_failure.h"
-#include "vrf/render/framing_points.h"
 
 namespace vrf::render {
 namespace {
@@ -79,11 +78,6 @@ PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, co
     const mesh::CellStatistics statistics = mesh::measureCells(mesh);
     out.bounds = mesh.bounds();
     out.defaultStep = statistics.defaultStep();
-  }
-  if (scene.camera.automatic) {
-    FramingOccupancy occupancy = framingOccupancy(mesh.points, out.bounds);
-    if (context) mergeFramingOccupancy(occupancy, *context->communicator);
-    out.framingPoints = framingPoints(occupancy);
   }
   orientation::OrientationConfig config;
   config.method = scene.model == VisualModel::Eigen ? orientation::Method::Eigen : orientation::Method::Tensor;

@@ -31,6 +31,7 @@
 #include "vrf/parallel/compositing.h"
 #include "vrf/render/camera_framing.h"
 #include "vrf/render/frame_selection.h"
+#include "vrf/render/framing_points.h"
 #include "vrf/render/scene_input.h"
 #include "vrf/render/series_input.h"
 #include "vrf/render/stored_steps.h"
@@ -397,7 +398,14 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       frameSource->adaptParameters(parameters);
       if (traversal) renderer.emplace(*field, *traversal, parameters, frameSource->sampleRegion());
       report.times.pipeline += secondsSince(start);
-      if (!baseCamera) baseCamera = resolveCamera(scene, field->bounds, field->framingPoints);
+      if (!baseCamera) {
+        const DistributedFieldContext* context = frameSource->fieldContext();
+        const std::vector<Vec3d> hull =
+            scene.camera.automatic
+                ? meshFramingPoints(mesh.points, field->bounds, context ? context->communicator : nullptr)
+                : std::vector<Vec3d>{};
+        baseCamera = resolveCamera(scene, field->bounds, hull);
+      }
     }
 
     const CameraDesc cameraDesc = frameCamera(scene, *baseCamera, frame);

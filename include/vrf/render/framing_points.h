@@ -43,4 +43,10 @@ void mergeFramingOccupancy(FramingOccupancy& occupancy, parallel::Communicator& 
 /// neighbours). Each corner once, in grid order. Empty occupancy: no points.
 std::vector<Vec3d> framingPoints(const FramingOccupancy& occupancy);
 
+/// The framing points of the whole mesh from this rank's nodes `points` (all inside `bounds`, the
+/// whole mesh's bounds): occupancy, merged over `communicator` when there is one (every rank calls
+/// it), then framingPoints().
+std::vector<Vec3d> meshFramingPoints(std::span<const Vec3f> points, const Bounds3f& bounds,
+                                     parallel::Communicator* communicator);
+
 }  // namespace vrf::render

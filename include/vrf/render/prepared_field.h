@@ -30,9 +30,6 @@ struct PreparedField {
   std::string scalarName;
   Bounds3f bounds;           ///< Bounds of the whole mesh (all ranks together).
   double defaultStep = 1.0;  ///< mesh::CellStatistics::defaultStep() of the whole mesh.
-  /// What the automatic camera fits (render/framing_points.h), from the whole mesh; empty when
-  /// the scene gives its camera.
-  std::vector<Vec3d> framingPoints;
 };
 
 /// What a rank of a distributed run knows beyond its own part of the mesh: which of its nodes

@@ -54,8 +54,8 @@ struct RenderReport {
 };
 
 /// The camera the scene asks for, framing the mesh when the scene gives no position: the mesh lies
-/// in `bounds` and within the convex hull of `hullPoints` (PreparedField::framingPoints; empty:
-/// the bounds' corners).
+/// in `bounds` and within the convex hull of `hullPoints` (meshFramingPoints(), render/framing_points.h;
+/// empty: the bounds' corners).
 CameraDesc resolveCamera(const SceneDesc& scene, const Bounds3f& bounds, std::span<const Vec3d> hullPoints);
 
 /// The EXR path of frame `index` of `count` ("out.exr" -> "out_0003.exr" when count > 1).
