@@ -474,8 +474,12 @@ VtkXmlFile::VtkXmlFile(std::string_view bytes, const std::string& source, std::u
     : bytes_(bytes), source_(source), memory_(memoryBudgetBytes, source) {}
 
 pugi::xml_node VtkXmlFile::loadDocument() {
-  // The file's bytes, and the copy of its XML part that pugixml parses in place.
-  memory_.add(saturatingProduct(bytes_.size(), 2), "", "the file");
+  // The copy of the file's XML part that pugixml parses in place (everything before
+  // <AppendedData>), and the file's bytes unless they are mapped: a mapped file's pages are the
+  // kernel's page cache, released as the raw appended data is consumed.
+  const std::size_t appendedTag = bytes_.find("<AppendedData");
+  const std::uint64_t xmlBytes = appendedTag == std::string_view::npos ? bytes_.size() : appendedTag;
+  memory_.add(xmlBytes + (mapping_ != nullptr ? 0 : bytes_.size()), "", "the file");
   SplitFile split = splitAppended(bytes_, source_);
   xml_ = std::move(split.xml);
   appended_ = split.appended;

@@ -235,8 +235,10 @@ class VtuParser : private xml::VtkXmlFile {
         };
         return sink;
       };
-      // Held as in readCells, so that the memory estimate passes or fails where it always has.
-      decodeArray(offsetsNode, offsetsLayout, {cellCount, "NumberOfCells"}, sizeof(std::int64_t),
+      // Charged as this path holds them: offsets and types are only checked (nothing kept), the
+      // connectivity goes straight into the cells (one NodeId per value). Too much for the budget
+      // here means readCells, which holds int64 copies, would fail too, with its own message.
+      decodeArray(offsetsNode, offsetsLayout, {cellCount, "NumberOfCells"}, 0,
                   checkEach(offsetsLayout, [](std::uint64_t cell, auto value) {
                     return nonNegative(value) && static_cast<std::uint64_t>(value) == kHexNodes * (cell + 1);
                   }));
@@ -244,7 +246,7 @@ class VtuParser : private xml::VtkXmlFile {
         memory_ = charged;
         return false;
       }
-      decodeArray(typesNode, typesLayout, {cellCount, "NumberOfCells"}, sizeof(std::int64_t),
+      decodeArray(typesNode, typesLayout, {cellCount, "NumberOfCells"}, 0,
                   checkEach(typesLayout, [](std::uint64_t, auto value) { return value == kHexahedron; }));
       if (irregular) {
         memory_ = charged;
@@ -274,7 +276,7 @@ class VtuParser : private xml::VtkXmlFile {
         });
       };
       decodeArray(connectivityNode, connectivityLayout, {kHexNodes * cellCount, "the last offset"},
-                  sizeof(std::int64_t), sink);
+                  sizeof(mesh::NodeId), sink);
       if (irregular) {
         memory_ = charged;
         return false;

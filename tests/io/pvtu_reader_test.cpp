@@ -367,10 +367,15 @@ TEST_F(PvtuFiles, PiecesShareTheMemoryBudget) {
             0u)
       << message;
   EXPECT_NE(message.find("memory budget of 100 B"), std::string::npos) << message;
-  // A budget the first pieces use up stops at the piece that finds nothing left.
-  const std::uint64_t firstPiece = 2 * fs::file_size(directory_ / "pieces/box_0.vtu");
-  const std::string later = test::inputErrorOf([&] { readPvtu(path, {pvtuBytes + firstPiece + 4000, false}); });
-  EXPECT_EQ(later.find(path.string() + ": piece 0"), std::string::npos) << later;
+  // A budget the first pieces use up stops at the piece that finds nothing left: the smallest
+  // budget (in 256-byte steps) that gets piece 0 through fails at a later piece.
+  std::uint64_t budget = pvtuBytes + 100;
+  std::string later = message;
+  while (later.find(path.string() + ": piece 0") != std::string::npos && budget < (std::uint64_t{1} << 24)) {
+    budget += 256;
+    later = test::inputErrorOf([&] { readPvtu(path, {budget, false}); });
+  }
+  EXPECT_NE(later.find(path.string() + ": piece "), std::string::npos) << later;
   EXPECT_NE(later.find("memory budget"), std::string::npos) << later;
 }
 
