@@ -42,6 +42,12 @@ vrf_add_module(orientation DEPS vrf::field PRIVATE_DEPS GSL::gsl)
 vrf_add_module(accel DEPS vrf::mesh PRIVATE_DEPS embree)
 # The watertight edge functions rely on exact, uncontracted arithmetic (no FMA contraction).
 target_compile_options(vrf_accel PRIVATE -ffp-contract=off)
+# The face walk's AVX2 exit kernel: its own translation unit, called only where the CPU has AVX2
+# and FMA (accel/cell_exit_test.cpp checks at run time); the rest stays baseline x86-64.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/accel/exit_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  target_compile_definitions(vrf_accel PRIVATE VRF_EXIT_KERNEL_AVX2=1)
+endif()
 vrf_add_module(parallel DEPS vrf::image vrf::core PRIVATE_DEPS MPI::MPI_CXX)  # only mpi_communicator.cpp includes MPI
 vrf_add_module(distributed DEPS vrf::gen vrf::io vrf::mesh vrf::parallel)
 vrf_add_module(json DEPS vrf::core nlohmann_json::nlohmann_json)

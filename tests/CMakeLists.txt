@@ -34,6 +34,11 @@ foreach(source IN LISTS test_sources)
   endif()
 endforeach()
 
+# The traversal tests once more on the face walk's portable exit kernel (the run above takes the
+# AVX2 one where the CPU has it; cell_exit_test.h).
+gtest_discover_tests(cell_traversal_test TEST_SUFFIX .portable DISCOVERY_TIMEOUT 120
+                     PROPERTIES ENVIRONMENT "VRF_TEST_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};VRF_EXIT_KERNEL=portable")
+
 # The hostile-input test writes zlib bombs itself.
 target_link_libraries(hostile_input_test PRIVATE ZLIB::ZLIB)
 

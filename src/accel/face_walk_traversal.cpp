@@ -96,8 +96,10 @@ double visitBoundaryFace(void* user, std::uint32_t prim, double tFar) {
 
 }  // namespace
 
-FaceWalkTraversal::FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry)
-    : geometry_(std::move(geometry)), topology_(timedTopology(geometry_->mesh(), topologySeconds_)) {
+FaceWalkTraversal::FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry, ExitKernel kernel)
+    : geometry_(std::move(geometry)),
+      topology_(timedTopology(geometry_->mesh(), topologySeconds_)),
+      exitTest_(*geometry_, kernel) {
   // Boundary triangles are numbered 2 face + which in 32 bits (the entry search's prims).
   const std::size_t faces = topology_.boundaryFaces().size();
   if (faces == 0 || faces > std::numeric_limits<std::uint32_t>::max() / 2) {
@@ -123,7 +125,7 @@ std::size_t FaceWalkTraversal::memoryBytes() const {
   return bytes;
 }
 
-FaceWalkTraversal::WalkEnd FaceWalkTraversal::walk(const ShearedRay& sheared, mesh::CellId cell,
+FaceWalkTraversal::WalkEnd FaceWalkTraversal::walk(const ExitRay& ray, mesh::CellId cell,
                                                    std::uint8_t entryFace, double& t, double tEnd,
                                                    IntervalSink& sink, TraversalStats& stats) const {
   // Triangles crossed at the current point: a ray through an edge or a vertex crosses several
@@ -141,7 +143,7 @@ FaceWalkTraversal::WalkEnd FaceWalkTraversal::walk(const ShearedRay& sheared, me
   FaceHit hits[kMaxCellHits];
   for (;;) {
     ++stats.cellVisits;
-    const int count = intersectCell<true>(*geometry_, cell, sheared, hits);
+    const int count = exitTest_.exits(cell, ray, hits);  // = intersectCell<true>, from a sign mask
     // The exit is the nearest unused exiting hit at or after the entry. Hits a rounding error
     // before the entry belong to the same point, hence the tolerance.
     const double tolerance = geometry_->tieTolerance(t);
@@ -188,6 +190,7 @@ void FaceWalkTraversal::intervals(const Ray& ray, IntervalSink& sink, TraversalS
   if (!(t < tEnd)) return;
   const ScopedFlushDenormals flush;
   const ShearedRay sheared(ray);
+  const ExitRay exitRay(sheared, *geometry_);
   std::uint32_t entered[kMaxEntries];
   int enteredCount = 0;
   bool outside = false;  // known to be outside the mesh at t
@@ -216,7 +219,7 @@ void FaceWalkTraversal::intervals(const Ray& ray, IntervalSink& sink, TraversalS
     entered[enteredCount++] = search.enterPrim;
     const CellFace& face = topology_.boundaryFaces()[search.enterPrim / 2];
     t = std::max(t, search.enterT);
-    const WalkEnd end = walk(sheared, face.cell, face.face, t, tEnd, sink, stats);
+    const WalkEnd end = walk(exitRay, face.cell, face.face, t, tEnd, sink, stats);
     switch (end) {
       case WalkEnd::Stopped:
       case WalkEnd::ReachedEnd: return;

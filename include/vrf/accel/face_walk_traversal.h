@@ -17,6 +17,7 @@
 
 #include "vrf/accel/all_hits_traversal.h"
 #include "vrf/accel/box_bvh.h"
+#include "vrf/accel/cell_exit_test.h"
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/accel/face_topology.h"
 #include "vrf/accel/hex_intersect.h"
@@ -26,8 +27,9 @@ namespace vrf::accel {
 /// Boundary-entry plus face-neighbour walk.
 class FaceWalkTraversal final : public CellTraversal {
  public:
-  /// Builds the face-neighbour table and the boundary BVH.
-  explicit FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry);
+  /// Builds the face-neighbour table and the boundary BVH; `kernel` picks the exit test's
+  /// implementation (cell_exit_test.h; all give the same intervals).
+  explicit FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry, ExitKernel kernel = ExitKernel::Auto);
   ~FaceWalkTraversal() override;
 
   using CellTraversal::intervals;
@@ -36,6 +38,8 @@ class FaceWalkTraversal final : public CellTraversal {
 
   /// The face-neighbour table.
   const FaceTopology& topology() const { return topology_; }
+  /// The per-cell exit test (its kernel() says which implementation runs).
+  const CellExitTest& exitTest() const { return exitTest_; }
   /// Seconds spent on the face-neighbour table.
   double topologySeconds() const { return topologySeconds_; }
   /// Seconds spent on the boundary BVH (its whole construction).
@@ -60,12 +64,13 @@ class FaceWalkTraversal final : public CellTraversal {
   enum class WalkEnd { Stopped, ReachedEnd, LeftMesh, Lost };
   /// Walks from `cell` (entered by `entryFace` at t) until the sink stops, tEnd, the boundary
   /// or a dead end; leaves t at the last exit.
-  WalkEnd walk(const ShearedRay& sheared, mesh::CellId cell, std::uint8_t entryFace, double& t,
+  WalkEnd walk(const ExitRay& ray, mesh::CellId cell, std::uint8_t entryFace, double& t,
                double tEnd, IntervalSink& sink, TraversalStats& stats) const;
 
   std::shared_ptr<const CellGeometry> geometry_;
   double topologySeconds_ = 0.0;  // before topology_: set while topology_ is built
   FaceTopology topology_;
+  CellExitTest exitTest_;
   std::unique_ptr<BoxBvh> boundary_;
   double boundaryBvhSeconds_ = 0.0;
   mutable std::once_flag fallbackOnce_;
