@@ -48,11 +48,18 @@ float cellBound(float m, float d, float doubleError) {
 }  // namespace
 
 std::uint32_t exitCandidates(std::uint32_t negative, unsigned diagonals) {
+  // The two existing candidates of each face (the AVX2 kernel tests all 24 and masks).
   std::uint32_t exits = 0;
-  for (unsigned t = 0; t < static_cast<unsigned>(kSlotCount); ++t) {
-    exits |= static_cast<std::uint32_t>((negative & kCandidates[t].slots) == kCandidates[t].negative) << t;
+#pragma GCC unroll 6
+  for (unsigned face = 0; face < 6; ++face) {
+    const unsigned first = 4 * face + 2 * ((diagonals >> face) & 1u);
+    const CandidateTriangle& t0 = kCandidates[first];
+    const CandidateTriangle& t1 = kCandidates[first + 1];
+    exits |= (static_cast<std::uint32_t>((negative & t0.slots) == t0.negative) |
+              static_cast<std::uint32_t>((negative & t1.slots) == t1.negative) << 1)
+             << first;
   }
-  return exits & kActiveTriangles[diagonals & 63u];
+  return exits;
 }
 
 CellSigns cellSignsPortable(const float* points, const std::uint32_t* nodes, const RayFrame& ray, float x0,
@@ -61,6 +68,8 @@ CellSigns cellSignsPortable(const float* points, const std::uint32_t* nodes, con
   const float p0x = p0[ray.kx], p0y = p0[ray.ky], p0z = p0[ray.kz];
   float x[8], y[8];
   float m = 0.0f, d = 0.0f;
+  // Unrolled, so that the slot tables below become constant register indices.
+#pragma GCC unroll 8
   for (unsigned i = 0; i < 8; ++i) {
     const float* p = points + 3 * std::size_t{nodes[i]};
     const float dx = p[ray.kx] - p0x, dy = p[ray.ky] - p0y, dz = p[ray.kz] - p0z;
@@ -72,6 +81,7 @@ CellSigns cellSignsPortable(const float* points, const std::uint32_t* nodes, con
   const float bound = cellBound(m, d, ray.doubleError);
   CellSigns out;
   std::uint32_t certain = 0;
+#pragma GCC unroll 24
   for (unsigned s = 0; s < static_cast<unsigned>(kSlotCount); ++s) {
     const unsigned p = kSlotNodes[s][0], q = kSlotNodes[s][1];
     const float e = x[q] * y[p] - y[q] * x[p];
@@ -132,7 +142,7 @@ int CellExitTest::exits(mesh::CellId cell, const ExitRay& ray, FaceHit* hits) co
   const mesh::Hex& nodes = geometry.cell(cell);
   const ShearedRay& sheared = *ray.sheared;
   if (kernel_ == ExitKernel::TriangleTests) return intersectCell<true>(geometry, cell, sheared, hits);
-  const ShearedVertex v0 = shearVertex(sheared, geometry.point(nodes[0]));
+  const ShearedVertex v0 = shearVertex(sheared, geometry.point(nodes[0]));  // only x, y kept
   const unsigned diagonals = geometry.diagonalMask(cell);
   const exit_kernel::CellSigns signs =
       signs_(points_, nodes.data(), ray.frame, static_cast<float>(v0.x), static_cast<float>(v0.y), diagonals);
@@ -140,8 +150,7 @@ int CellExitTest::exits(mesh::CellId cell, const ExitRay& ray, FaceHit* hits) co
   if (signs.uncertain != 0) {
     // Rare (a ray within rounding of an edge's line): those signs from the double path.
     ShearedVertex v[8];
-    v[0] = v0;
-    for (unsigned i = 1; i < 8; ++i) v[i] = shearVertex(sheared, geometry.point(nodes[i]));
+    for (unsigned i = 0; i < 8; ++i) v[i] = shearVertex(sheared, geometry.point(nodes[i]));
     std::uint32_t negative = signs.negative;
     for (std::uint32_t open = signs.uncertain; open != 0; open &= open - 1) {
       const auto slot = static_cast<unsigned>(std::countr_zero(open));
@@ -156,14 +165,14 @@ int CellExitTest::exits(mesh::CellId cell, const ExitRay& ray, FaceHit* hits) co
   for (; exits != 0; exits &= exits - 1) {
     const auto candidate = static_cast<unsigned>(std::countr_zero(exits));
     const unsigned face = candidate / 4u;
-    // Which of the face's two key-ordered triangles (CellGeometry::triangle) this one is.
-    unsigned which = 0;
-    SortedTriangle tri = geometry.triangle(cell, face, 0);
-    if (((1u << tri.a) | (1u << tri.b) | (1u << tri.c)) != exit_kernel::kCandidates[candidate].nodes) {
-      which = 1;
-      tri = geometry.triangle(cell, face, 1);
-    }
-    const ShearedVertex a = tri.a == 0 ? v0 : shearVertex(sheared, geometry.point(nodes[tri.a]));
+    // Which of the face's two key-ordered triangles (CellGeometry::triangle) this one is. Both
+    // start at the face's lowest-ranked node, q_d or q_d+2 on diagonal d; triangle 0 runs on from
+    // it in the outward order: candidate 0 if it is q_d, candidate 1 if it is q_d+2.
+    const unsigned diagonal = (candidate >> 1) & 1u;
+    const unsigned lowest = geometry.triangle(cell, face, 0).a;
+    const unsigned which = (candidate & 1u) ^ static_cast<unsigned>(lowest != exit_kernel::kFaces[face][diagonal]);
+    const SortedTriangle tri = geometry.triangle(cell, face, which);
+    const ShearedVertex a = shearVertex(sheared, geometry.point(nodes[tri.a]));
     const ShearedVertex b = shearVertex(sheared, geometry.point(nodes[tri.b]));
     const ShearedVertex c = shearVertex(sheared, geometry.point(nodes[tri.c]));
     FaceHit hit;

@@ -53,10 +53,9 @@ inline constexpr auto kSlotNodes = [] {
   return slots;
 }();
 
-/// Candidate triangle 4 f + 2 d + h: triangle h of face f split along diagonal d, as a set of
-/// local nodes, the slots of its three edges and the negative-bits those slots need for an exit.
+/// Candidate triangle 4 f + 2 d + h: triangle h of face f split along diagonal d, as
+/// the slots of its three edges and the negative-bits those slots need for an exit.
 struct CandidateTriangle {
-  std::uint8_t nodes = 0;       ///< Bit i: local node i is a vertex.
   std::uint32_t slots = 0;      ///< Its three edge slots.
   std::uint32_t negative = 0;   ///< The slots whose (lower -> higher) edge function must be < 0.
 };
@@ -80,7 +79,6 @@ inline constexpr auto kCandidates = [] {
         for (int k = 0; k < 3; ++k) {
           const std::uint8_t from = corners[h][k], to = corners[h][(k + 1) % 3];
           const int slot = slotOf(from, to);
-          t.nodes = static_cast<std::uint8_t>(t.nodes | (1u << from));
           t.slots |= 1u << slot;
           // E(from, to) < 0: the stored lower -> higher value is negative iff from is the lower.
           if (from < to) t.negative |= 1u << slot;
