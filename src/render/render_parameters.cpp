@@ -43,6 +43,7 @@ RenderParameters resolveParameters(const SceneDesc& scene, const PreparedField& 
       .model = scene.model,
       .preset = scene.preset,
       .step = scene.sampling.step > 0.0 ? scene.sampling.step : field.defaultStep,
+      .lattice = scene.sampling.lattice,
       .sigma0 = resolveSigma0(scene, field),
       .earlyTermination = scene.sampling.earlyTermination,
       .light = scene.light.kind,

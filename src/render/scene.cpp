@@ -27,6 +27,8 @@ constexpr std::array<std::pair<const char*, Projection>, 2> kProjections{
     {{"perspective", Projection::Perspective}, {"orthographic", Projection::Orthographic}}};
 constexpr std::array<std::pair<const char*, accel::TraversalKind>, 2> kTraversals{
     {{"walk", accel::TraversalKind::FaceWalk}, {"all-hits", accel::TraversalKind::AllHits}}};
+constexpr std::array<std::pair<const char*, LatticeOffset>, 2> kLatticeOffsets{
+    {{"per-pixel", LatticeOffset::PerPixel}, {"fixed", LatticeOffset::Fixed}}};
 constexpr std::array<std::pair<const char*, LightKind>, 2> kLights{
     {{"headlight", LightKind::Headlight}, {"directional", LightKind::Directional}}};
 constexpr std::array<std::pair<const char*, EigenDirection>, 2> kEigenDirections{
@@ -249,6 +251,9 @@ std::vector<SceneKey> makeSceneKeys() {
        "sample spacing Δs in world units; auto = half the mean cell edge (`vrf info --json`: `default_step`)"},
       {"sampling.traversal", nameOf(kTraversals, d.sampling.traversal),
        "`walk` (face-neighbour walk) or `all-hits` (Embree enumerates every cell)"},
+      {"sampling.lattice", nameOf(kLatticeOffsets, d.sampling.lattice),
+       "`per-pixel`: a ray's samples at t_k = (k + o)·Δs with o in [0, 1) a hash of its pixel (no wood-grain "
+       "rings where the lattice cuts thin layers); `fixed`: o = 1/2 for every ray"},
       {"sampling.early_termination", numberText(d.sampling.earlyTermination), "stop a ray at this accumulated opacity"},
       {"light.type", nameOf(kLights, d.light.kind),
        "or `\"headlight\"` (from the camera); the default `light.direction` lights the automatic camera's view "
@@ -368,6 +373,7 @@ SceneDesc parseScene(const std::string& jsonText, const std::string& source,
     ObjectReader s = r.child("sampling");
     s.number("step", scene.sampling.step, 0.0, 1e30);
     s.choice("traversal", scene.sampling.traversal, kTraversals);
+    s.choice("lattice", scene.sampling.lattice, kLatticeOffsets);
     s.number("early_termination", scene.sampling.earlyTermination, 0.0, 1.0);
     s.finish();
   }

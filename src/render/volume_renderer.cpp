@@ -36,7 +36,8 @@ VolumeRenderer::VolumeRenderer(const PreparedField& field, const accel::CellTrav
   }
 }
 
-RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalStats& stats) const {
+RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalStats& stats,
+                                   double latticeOffset) const {
   const RenderParameters& p = parameters_;
   RayResult result;
   accel::Ray ray;
@@ -66,7 +67,7 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   // pending (a lattice point or a stretch end has bounded the last one): the ray stops there.
   const double lastUsefulT = ownedEnd + p.step;
   integrateRay(
-      traversal_, ray, SampleLattice(p.step), lastUsefulT, segments,
+      traversal_, ray, SampleLattice(p.step, latticeOffset), lastUsefulT, segments,
       [&](mesh::CellId cell) { sampler.load(mesh.cells[cell]); },
       [&](double t) {
         // A sample another rank evaluates still bounds this rank's neighbouring segments.
@@ -96,6 +97,7 @@ image::Image VolumeRenderer::render(const Camera& camera, FrameStats& stats,
   std::vector<std::uint64_t> tileSamples(tileCount, 0), tileFailures(tileCount, 0);
   std::atomic<std::size_t> done{0};
   const Vec3d background = parameters_.background;
+  const bool perPixelLattice = parameters_.lattice == LatticeOffset::PerPixel;
 
   // One chunk per tile: a pixel's value depends only on its own ray, so the image is the same
   // bits whichever thread renders which tile; counters are summed per tile in tile order.
@@ -110,7 +112,8 @@ image::Image VolumeRenderer::render(const Camera& camera, FrameStats& stats,
       std::uint64_t samples = 0, failures = 0;
       for (int y = ty * kTileSize; y < std::min(height, (ty + 1) * kTileSize); ++y)
         for (int x = tx * kTileSize; x < std::min(width, (tx + 1) * kTileSize); ++x) {
-          const RayResult r = traceRay(camera.ray(x + 0.5, y + 0.5), traversalStats);
+          const RayResult r = traceRay(camera.ray(x + 0.5, y + 0.5), traversalStats,
+                                       perPixelLattice ? pixelLatticeOffset(x, y) : kCentredLatticeOffset);
           const Vec3d c = r.color + (1.0 - r.alpha) * background;
           img.at(x, y, 0) = static_cast<float>(c.x());
           img.at(x, y, 1) = static_cast<float>(c.y());

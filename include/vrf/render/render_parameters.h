@@ -19,6 +19,7 @@ struct RenderParameters {
   VisualModel model;
   Preset preset;
   double step;  ///< Δs: the scene's, else the mesh's default step.
+  LatticeOffset lattice;  ///< Where each ray's sample lattice starts (sample_lattice.h).
   double sigma0;
   double earlyTermination;
   LightKind light;

@@ -53,8 +53,15 @@ struct ImageSettings {
   bool png = true;                 ///< Write a PNG preview beside the EXR.
 };
 
+/// Where a ray's sample lattice starts (sample_lattice.h).
+enum class LatticeOffset {
+  PerPixel,  ///< t_k = (k + o)·Δs, o a hash of the pixel in [0, 1): no wood-grain rings.
+  Fixed,     ///< t_k = (k + 1/2)·Δs for every ray (vrf before 2026-12-17).
+};
+
 struct SamplingSettings {
   double step = 0.0;  ///< Δs in world units; 0 = half the mean cell edge.
+  LatticeOffset lattice = LatticeOffset::PerPixel;
   accel::TraversalKind traversal = accel::TraversalKind::FaceWalk;
   double earlyTermination = 0.995;  ///< Stop a ray when accumulated opacity reaches this.
 };

@@ -22,6 +22,7 @@
 #include "vrf/render/prepared_field.h"
 #include "vrf/render/ray_result.h"
 #include "vrf/render/render_parameters.h"
+#include "vrf/render/sample_lattice.h"
 #include "vrf/render/sample_region.h"
 #include "vrf/render/scene.h"
 #include "vrf/render/transfer_function.h"
@@ -36,8 +37,9 @@ class VolumeRenderer {
   VolumeRenderer(const PreparedField& field, const accel::CellTraversal& traversal, RenderParameters parameters,
                  std::optional<SampleRegion> region = std::nullopt);
 
-  /// Integrates one ray (exposed for tests).
-  RayResult traceRay(const CameraRay& ray, accel::TraversalStats& stats) const;
+  /// Integrates one ray (exposed for tests) over the lattice t_k = (k + latticeOffset)·Δs.
+  RayResult traceRay(const CameraRay& ray, accel::TraversalStats& stats,
+                     double latticeOffset = kCentredLatticeOffset) const;
 
   /// Renders the image: channels R, G, B, A (premultiplied, background applied) plus "depth" and
   /// "samples" when asked. `progress(fraction)` is called from worker threads as tiles finish.
