@@ -5,7 +5,8 @@
 /// Rays carry a unit direction and t measured from the camera: from the eye for perspective,
 /// from the plane through `position` perpendicular to the view direction for orthographic.
 /// t = 0 is therefore fixed by the camera alone, which is what puts every sample of a ray on one
-/// global lattice t_k = (k + 1/2)·Δs, whatever cell, tile or rank evaluates it.
+/// global lattice t_k = (k + o)·Δs (o from the pixel alone, sample_lattice.h), whatever cell,
+/// tile or rank evaluates it.
 
 #include <string>
 
