@@ -17,6 +17,7 @@
 
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/gen/generator.h"
+#include "vrf/render/sample_lattice.h"
 #include "vrf/render/volume_renderer.h"
 
 namespace vrf::render {
@@ -74,13 +75,14 @@ using Chord = test::BoxChord;
 /// The part of the ray (t >= 0) inside [-1, 1]^3: the slab test (tests/support/box_chord.h).
 Chord chordThroughBox(const Ray& ray) { return test::chordThroughUnitBox(ray.origin, ray.direction); }
 
-/// Whether [enter, exit] holds a point of the sample lattice t_k = (k + 1/2)·step (camera.h):
+/// Whether [enter, exit] holds a point of the pixel's sample lattice t_k = (k + o)·step, o the
+/// pixel's offset (sample_lattice.h pixelLatticeOffset, the scene default `per-pixel`):
 /// the renderer documents that a stretch shorter than the step without one contributes nothing
 /// (stretch_segments.h, the grazing-ray limitation), so such a pixel is expected empty.
 /// `ambiguous` is set when a lattice point lies within round-off of an end.
-bool holdsLatticePoint(const Chord& chord, double step, bool& ambiguous) {
-  const double k = std::ceil(chord.enter / step - 0.5);  // first lattice index at or after enter
-  const double first = (k + 0.5) * step;
+bool holdsLatticePoint(const Chord& chord, double step, double offset, bool& ambiguous) {
+  const double k = std::ceil(chord.enter / step - offset);  // first lattice index at or after enter
+  const double first = (k + offset) * step;
   const double slack = 1e-9 * std::max(1.0, chord.exit);
   ambiguous = std::abs(first - chord.exit) <= slack || std::abs(first - chord.enter) <= slack ||
               std::abs(first - step - chord.enter) <= slack;
@@ -117,7 +119,7 @@ ImageError compareWithBeerLambert(const CameraDesc& desc, int width, int height)
       const Chord chord = chordThroughBox(pixelRay(desc, width, height, x, y));
       const double length = std::max(0.0, chord.exit - chord.enter);
       bool ambiguous = false;
-      const bool sampled = length > 0.0 && holdsLatticePoint(chord, step, ambiguous);
+      const bool sampled = length > 0.0 && holdsLatticePoint(chord, step, pixelLatticeOffset(x, y), ambiguous);
       if (ambiguous) {
         ++e.ambiguous;
         continue;

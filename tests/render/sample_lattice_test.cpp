@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -49,6 +50,28 @@ TEST(SampleLattice, FirstPointIsExactForAnInexactStep) {
     ASSERT_GE((k + 0.5) * 0.1, tIn) << tIn;
     ASSERT_LT((k - 0.5) * 0.1, tIn) << tIn;
   }
+}
+
+TEST(SampleLattice, FirstPointIsExactForAnyOffset) {
+  // The per-pixel lattices t_k = (k + o)·Δs, o in [0, 1): the same exactness at every offset.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> t(-50.0, 1000.0), offset(0.0, 1.0);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double o = offset(rng), tIn = t(rng);
+    const SampleLattice lattice(0.1, o);
+    const double k = lattice.firstAtOrAfter(tIn);
+    ASSERT_GE((k + o) * 0.1, tIn) << tIn << " " << o;
+    ASSERT_LT((k - 1.0 + o) * 0.1, tIn) << tIn << " " << o;
+    ASSERT_EQ(lattice.point(k), (k + o) * 0.1);
+  }
+}
+
+TEST(SampleLattice, OffsetZeroPutsPointsOnTheStepMultiples) {
+  // o = 0: t_k = k/4, so t = 0.5 is itself the point k = 2 and just past it the next is k = 3.
+  const SampleLattice lattice(0.25, 0.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(0.5), 2.0);
+  EXPECT_EQ(lattice.firstAtOrAfter(std::nextafter(0.5, 1.0)), 3.0);
+  EXPECT_EQ(lattice.point(3.0), 0.75);
 }
 
 TEST(SampleLattice, ForEachVisitsThePointsOfAHalfOpenRangeInOrderAndStopsOnRequest) {

@@ -9,7 +9,8 @@
 // varies within a step is sampled more finely at Δs/2: max |Δ| 0.19 (tensor), 0.15 (eigen),
 // 0.074 (scalar), RMSE 0.011, 0.0067, 0.0032. What holds is convergence: the next halving
 // (Δs/2 vs Δs/4) shrinks the RMSE about 3x (3.1, 2.7, 3.2), so the bounds below are the measured
-// figures rounded up, and the ratio is asserted at 2.
+// figures rounded up, and the ratio is asserted at 2. (The per-pixel lattice offset of 2026-12-17 took
+// the scalar max |Δ| from 0.074 to 0.0816: the error is noise per pixel now, no longer rings.)
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -71,7 +72,7 @@ INSTANTIATE_TEST_SUITE_P(
         StepCase{"eigen", R"({"input": "unused.vtu", "model": "eigen", "optics": {"sigma0": 4}})", 0.17, 0.0075},
         StepCase{"scalar", R"({"input": "unused.vtu", "model": "scalar",
                                "transfer_function": {"opacities": [[0, 0], [3, 0.4]], "unit_distance": 0.5}})",
-                 0.081, 0.0035}),
+                 0.09, 0.0035}),  // per-pixel lattice (sampling.lattice default): max 0.0816, was 0.074
     [](const ::testing::TestParamInfo<StepCase>& instance) { return std::string(instance.param.name); });
 
 }  // namespace

@@ -117,4 +117,16 @@ std::size_t countDarkSpeckles(const image::Image& image, double fraction, double
   return count;
 }
 
+std::size_t countLostPixels(const image::Image& image, const image::Image& reference, double covered) {
+  requireSameSize(image, reference);
+  const int alpha = 3;  // A, the fourth channel of every render
+  std::size_t count = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const double expected = reference.at(x, y, alpha);
+      if (expected > covered && static_cast<double>(image.at(x, y, alpha)) < 0.1 * expected) ++count;
+    }
+  return count;
+}
+
 }  // namespace vrf::test

@@ -39,4 +39,9 @@ double errorCorrelation(const image::Image& a, const image::Image& b, int window
 /// smooth picture (however it varies) does not have.
 std::size_t countDarkSpeckles(const image::Image& image, double fraction, double floor);
 
+/// Pixels where the reference is covered (alpha above `covered`) but `image` has under a tenth
+/// of the reference's alpha: rays that lost the mesh (a stretch with no sample, a walk that ended
+/// early), the darkest kind of speckle.
+std::size_t countLostPixels(const image::Image& image, const image::Image& reference, double covered);
+
 }  // namespace vrf::test
