@@ -1,6 +1,13 @@
 #include "vrf/field/gradient.h"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <vector>
 
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
@@ -10,35 +17,212 @@
 namespace vrf::field {
 namespace {
 
-/// Node-to-cell incidence in compressed rows: cells of node n are cells[offsets[n] .. offsets[n+1]),
-/// ascending, each listed once even if the node appears twice in a (degenerate) cell.
-struct NodeCells {
-  std::vector<std::uint64_t> offsets;
-  std::vector<mesh::CellId> cells;
-};
-
-NodeCells buildNodeCells(const mesh::HexMesh& mesh) {
-  NodeCells nc;
-  const std::size_t nodes = mesh.nodeCount();
-  nc.offsets.assign(nodes + 1, 0);
-  // Counting is memory bound and cheap next to the gradient itself; a serial pass keeps the
-  // table (and so the summation order) independent of threads.
-  const auto forEachIncidence = [&](auto&& visit) {
-    for (std::size_t c = 0; c < mesh.cellCount(); ++c) {
+/// The corners of all cells, grouped by node: a corner is cell * 8 + k (node hex[k] of the cell),
+/// so a node's corners sorted ascending are its cells in ascending order and, within a cell, its
+/// positions k in ascending order (several for a degenerate cell that repeats the node). That
+/// is the order of each node's sum, fixed by the mesh alone: the gradient is bitwise the same
+/// for any thread count and any split into node ranges.
+///
+/// The table is built for one range of nodes at a time (a "slab") so that its size stays a
+/// fraction of the connectivity: each slab costs one more read of the cells, which is cheap
+/// next to the corner gradients, while all slabs at once would add 4 bytes per corner (32 per
+/// cell) to the pipeline's memory peak.
+template <typename CornerId>
+class CornerSlab {
+ public:
+  /// Corners of nodes [first, first + degrees.size()), whose corner counts are `degrees`.
+  CornerSlab(const mesh::HexMesh& mesh, std::size_t first, std::span<const CornerId> degrees)
+      : first_(first), ends_(degrees.size()) {
+    CornerId total = 0;  // At most all corners, which CornerId counts.
+    for (std::size_t i = 0; i < degrees.size(); ++i) {
+      ends_[i] = total;  // The start of row i; the fill below advances it to the row's end.
+      total += degrees[i];
+    }
+    corners_.resize(total);
+    // One serial pass in cell order writes every row already sorted (no per-row sort) and needs
+    // no atomics; the fill is a few instructions per corner, the gradient about two hundred.
+    const std::size_t count = degrees.size();
+    for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
       const mesh::Hex& hex = mesh.cells[c];
       for (std::size_t k = 0; k < 8; ++k) {
-        const bool repeated = std::find(hex.begin(), hex.begin() + static_cast<std::ptrdiff_t>(k), hex[k]) !=
-                              hex.begin() + static_cast<std::ptrdiff_t>(k);
-        if (!repeated) visit(hex[k], static_cast<mesh::CellId>(c));
+        const std::size_t local = static_cast<std::size_t>(hex[k]) - first_;  // Wraps for nodes below the slab.
+        if (local < count) corners_[ends_[local]++] = static_cast<CornerId>(c * 8 + k);
       }
     }
+  }
+
+  /// Corners of node first + i, ascending.
+  std::span<const CornerId> corners(std::size_t i) const {
+    const CornerId begin = i == 0 ? 0 : ends_[i - 1];
+    return {corners_.data() + begin, static_cast<std::size_t>(ends_[i] - begin)};
+  }
+
+ private:
+  std::size_t first_;
+  std::vector<CornerId> ends_;  ///< End of each node's row (the start of the next).
+  std::vector<CornerId> corners_;
+};
+
+/// Corners per node (a node repeated in a cell counts once per position); CornerId counts all
+/// corners, so no count can wrap.
+template <typename CornerId>
+std::vector<CornerId> cornerDegrees(const mesh::HexMesh& mesh) {
+  std::vector<CornerId> degrees(mesh.nodeCount(), 0);
+  for (const mesh::Hex& hex : mesh.cells)
+    for (const mesh::NodeId n : hex) ++degrees[n];
+  return degrees;
+}
+
+/// Slabs hold at most this fraction of all corners (and at least kMinSlabCorners), so the table
+/// adds about an eighth of 4 bytes per corner to the memory peak (two slabs are alive at once).
+constexpr std::uint64_t kSlabsPerMesh = 8;
+constexpr std::uint64_t kMinSlabCorners = std::uint64_t{1} << 22;
+
+/// (-1)^(number of coordinates at 1) of corner k: the determinant sign of flipping the edges that
+/// leave the corner towards -xi (hexCornerParametricGradient's signs), so that a valid cell has
+/// det > 0 at every corner.
+constexpr std::array<double, 8> kCornerParity{1.0, -1.0, 1.0, -1.0, -1.0, 1.0, -1.0, 1.0};
+
+/// Two doubles in one register (the GCC/Clang vector extension: SSE2 on x86-64, NEON on arm64),
+/// for two corners at once, and the lane mask of a comparison of two.
+using Pair = double __attribute__((vector_size(16)));
+using PairMask = std::int64_t __attribute__((vector_size(16)));
+
+/// The three edges leaving corner `corner` of its cell (only they enter its gradient), relative to
+/// the corner's node: e[a] = column a of dx, d[a] = column a of du, before the edge signs.
+struct CornerEdges {
+  double e[3][3];
+  double d[3][3];
+};
+
+template <typename CornerId>
+CornerEdges cornerEdges(const mesh::HexMesh& mesh, const float* velocity, CornerId corner, const double* xn,
+                        const double* un) {
+  const mesh::Hex& hex = mesh.cells[static_cast<std::size_t>(corner >> 3)];
+  const auto k = static_cast<std::size_t>(corner & 7);
+  CornerEdges edges;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const mesh::NodeId other = hex[static_cast<std::size_t>(kHexEdgeNeighbour[k][a])];
+    const Vec3f& po = mesh.points[other];
+    const float* uo = velocity + 3 * static_cast<std::size_t>(other);
+    for (std::size_t r = 0; r < 3; ++r) {
+      edges.e[a][r] = double(po[static_cast<Eigen::Index>(r)]) - xn[r];
+      edges.d[a][r] = double(uo[r]) - un[r];
+    }
+  }
+  return edges;
+}
+
+/// J at one node: the determinant-weighted mean of its corner gradients. Returns false (J unset)
+/// when no corner is valid (det > 0).
+///
+/// Weighted by det, a corner's term det * J = du (det dx^-1) = du adj(dx) needs no division, and
+/// flipping an edge's direction flips the same column of dx and du, which leaves J alone and only
+/// changes the sign of det: both signs are applied at once as the corner's parity (exactly: a
+/// product with +-1 is not rounded). This equals physicalGradient's du adj / det weighted by det
+/// up to rounding in double, far below the float the gradient is stored in.
+///
+/// Corners go two at a time, one per lane (0.6 times the instructions of one at a time): lane 0
+/// sums the node's corners 0, 2, 4, ..., lane 1 corners 1, 3, 5, ... (in ascending corner order,
+/// fixed by the mesh), and the lanes are added at the end. An invalid corner is masked out
+/// bitwise, so NaN or infinite values of an inverted or degenerate corner do not reach the sum,
+/// as if it were skipped.
+template <typename CornerId>
+bool nodeGradient(const mesh::HexMesh& mesh, const float* velocity, std::size_t n, std::span<const CornerId> corners,
+                  std::array<double, 9>& j) {
+  Pair sum[9] = {};
+  Pair weight = {0.0, 0.0};
+  const Pair zero = {0.0, 0.0};
+  const Vec3f& pn = mesh.points[n];
+  const double xn[3] = {pn.x(), pn.y(), pn.z()};
+  const double un[3] = {velocity[3 * n], velocity[3 * n + 1], velocity[3 * n + 2]};
+  for (std::size_t i = 0; i < corners.size(); i += 2) {
+    const bool pair = i + 1 < corners.size();
+    const CornerId first = corners[i];
+    const CornerId second = pair ? corners[i + 1] : first;
+    const CornerEdges p = cornerEdges(mesh, velocity, first, xn, un);
+    const CornerEdges q = cornerEdges(mesh, velocity, second, xn, un);
+    // A lone last corner is paired with itself at parity 0: det 0 (or NaN), masked out.
+    const Pair parity = {kCornerParity[first & 7], pair ? kCornerParity[second & 7] : 0.0};
+    Pair e[3][3];
+    Pair d[3][3];
+    for (std::size_t a = 0; a < 3; ++a)
+      for (std::size_t r = 0; r < 3; ++r) {
+        e[a][r] = Pair{p.e[a][r], q.e[a][r]};
+        d[a][r] = Pair{p.d[a][r], q.d[a][r]};
+      }
+    // Rows of adj(dx): the cross products of the other two columns.
+    const Pair c[3][3] = {{e[1][1] * e[2][2] - e[1][2] * e[2][1], e[1][2] * e[2][0] - e[1][0] * e[2][2],
+                           e[1][0] * e[2][1] - e[1][1] * e[2][0]},
+                          {e[2][1] * e[0][2] - e[2][2] * e[0][1], e[2][2] * e[0][0] - e[2][0] * e[0][2],
+                           e[2][0] * e[0][1] - e[2][1] * e[0][0]},
+                          {e[0][1] * e[1][2] - e[0][2] * e[1][1], e[0][2] * e[1][0] - e[0][0] * e[1][2],
+                           e[0][0] * e[1][1] - e[0][1] * e[1][0]}};
+    const Pair det = parity * (e[0][0] * c[0][0] + e[0][1] * c[0][1] + e[0][2] * c[0][2]);
+    const PairMask valid = det > zero;  // All ones where the corner counts.
+    for (std::size_t r = 0; r < 3; ++r)
+      for (std::size_t col = 0; col < 3; ++col) {
+        const Pair term = parity * (d[0][r] * c[0][col] + d[1][r] * c[1][col] + d[2][r] * c[2][col]);
+        sum[r * 3 + col] += std::bit_cast<Pair>(std::bit_cast<PairMask>(term) & valid);
+      }
+    weight += std::bit_cast<Pair>(std::bit_cast<PairMask>(det) & valid);
+  }
+  const double total = weight[0] + weight[1];
+  if (!(total > 0.0)) return false;
+  for (std::size_t i = 0; i < 9; ++i) j[i] = (sum[i][0] + sum[i][1]) / total;
+  return true;
+}
+
+template <typename CornerId>
+std::uint64_t gradientBySlabs(const mesh::HexMesh& mesh, const mesh::DataArray& velocity, std::size_t grain,
+                              float* gradient) {
+  const std::vector<CornerId> degrees = cornerDegrees<CornerId>(mesh);
+  const std::uint64_t totalCorners = std::uint64_t{8} * mesh.cellCount();
+  const std::uint64_t slabCorners = std::max(kMinSlabCorners, (totalCorners + kSlabsPerMesh - 1) / kSlabsPerMesh);
+  // Whole nodes up to slabCorners (a node with more corners than that gets a slab alone).
+  const auto slabEnd = [&](std::size_t first) {
+    std::size_t last = first;
+    std::uint64_t corners = 0;
+    while (last < degrees.size() && (last == first || corners + degrees[last] <= slabCorners)) corners += degrees[last++];
+    return last;
   };
-  forEachIncidence([&](mesh::NodeId n, mesh::CellId) { ++nc.offsets[n + 1]; });
-  for (std::size_t n = 0; n < nodes; ++n) nc.offsets[n + 1] += nc.offsets[n];
-  nc.cells.resize(nc.offsets[nodes]);
-  std::vector<std::uint64_t> cursor(nc.offsets.begin(), nc.offsets.end() - 1);
-  forEachIncidence([&](mesh::NodeId n, mesh::CellId c) { nc.cells[cursor[n]++] = c; });
-  return nc;
+  const auto buildSlab = [&](std::size_t first, std::size_t last) {
+    return std::make_unique<const CornerSlab<CornerId>>(mesh, first, std::span(degrees).subspan(first, last - first));
+  };
+  std::size_t first = 0;
+  std::size_t last = slabEnd(first);
+  std::unique_ptr<const CornerSlab<CornerId>> slab = buildSlab(first, last);
+  std::atomic<std::uint64_t> missing{0};
+  while (first < degrees.size()) {
+    // Task 0 builds the next slab (a serial pass over the cells) while the other tasks compute
+    // this slab's nodes, chunk by fixed chunk; the two share nothing but the read-only mesh.
+    const std::size_t nextLast = slabEnd(last);
+    std::unique_ptr<const CornerSlab<CornerId>> next;
+    const std::size_t chunks = (last - first + grain - 1) / grain;
+    parallelForChunks(1 + chunks, 1, [&](std::size_t task, std::size_t) {
+      if (task == 0) {
+        if (last < nextLast) next = buildSlab(last, nextLast);
+        return;
+      }
+      const std::size_t begin = first + (task - 1) * grain;
+      const std::size_t end = std::min(begin + grain, last);
+      std::uint64_t without = 0;
+      std::array<double, 9> j;
+      for (std::size_t n = begin; n < end; ++n) {
+        if (!nodeGradient(mesh, velocity.values.data(), n, slab->corners(n - first), j)) {
+          ++without;  // J stays zero.
+          continue;
+        }
+        float* out = gradient + n * 9;
+        for (std::size_t i = 0; i < 9; ++i) out[i] = static_cast<float>(j[i]);
+      }
+      missing.fetch_add(without, std::memory_order_relaxed);  // A count: the same in any order.
+    });
+    slab = std::move(next);
+    first = last;
+    last = nextLast;
+  }
+  return missing.load();
 }
 
 void checkNodalArray(const mesh::HexMesh& mesh, const mesh::DataArray& array, int components,
@@ -71,51 +255,16 @@ const mesh::DataArray& findVelocity(const mesh::HexMesh& mesh, const GradientOpt
 
 GradientResult computeNodalGradient(const mesh::HexMesh& mesh, const mesh::DataArray& velocity, std::size_t grain) {
   checkNodalArray(mesh, velocity, 3, "mesh");
-  const NodeCells nc = buildNodeCells(mesh);
   GradientResult result;
   result.gradient.name = std::string(kVelocityGradientName);
   result.gradient.components = 9;
   result.gradient.values.assign(mesh.nodeCount() * 9, 0.0f);
-  std::vector<std::uint8_t> missing(mesh.nodeCount(), 0);
-
-  parallelForChunks(mesh.nodeCount(), grain, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t n = begin; n < end; ++n) {
-      Mat3d sum = Mat3d::Zero();
-      double weight = 0.0;
-      const Vec3d xn = mesh.points[n].cast<double>();
-      const Vec3d un = vectorAt(velocity, n);
-      for (std::uint64_t e = nc.offsets[n]; e < nc.offsets[n + 1]; ++e) {
-        const mesh::Hex& hex = mesh.cells[nc.cells[e]];
-        for (std::size_t k = 0; k < 8; ++k) {
-          if (hex[k] != n) continue;
-          // Only the three edges leaving this corner enter its gradient (hexCornerParametricGradient).
-          Mat3d dx;
-          Mat3d du;
-          for (std::size_t a = 0; a < 3; ++a) {
-            const mesh::NodeId other = hex[static_cast<std::size_t>(kHexEdgeNeighbour[k][a])];
-            const double sign = mesh::kHexCorner[k][a] ? -1.0 : 1.0;
-            dx.col(static_cast<Eigen::Index>(a)) = sign * (mesh.points[other].cast<double>() - xn);
-            du.col(static_cast<Eigen::Index>(a)) = sign * (vectorAt(velocity, other) - un);
-          }
-          double det = 0.0;
-          const Mat3d j = physicalGradient(du, dx, det);
-          if (!(det > 0.0)) continue;
-          sum += det * j;
-          weight += det;
-        }
-      }
-      float* out = result.gradient.values.data() + n * 9;
-      if (!(weight > 0.0)) {
-        missing[n] = 1;
-        continue;
-      }
-      const Mat3d j = sum / weight;
-      for (Eigen::Index r = 0; r < 3; ++r)
-        for (Eigen::Index c = 0; c < 3; ++c) out[r * 3 + c] = static_cast<float>(j(r, c));
-    }
-  });
+  // 32-bit corner ids (and row ends) while all corners can be counted in 32 bits (below 2^29
+  // cells), else 64-bit.
+  const bool narrow = mesh.cellCount() < (std::size_t{std::numeric_limits<std::uint32_t>::max()} + 1) / 8;
   result.nodesWithoutValidCorner =
-      static_cast<std::uint64_t>(std::count(missing.begin(), missing.end(), std::uint8_t{1}));
+      narrow ? gradientBySlabs<std::uint32_t>(mesh, velocity, grain, result.gradient.values.data())
+             : gradientBySlabs<std::uint64_t>(mesh, velocity, grain, result.gradient.values.data());
   return result;
 }
 

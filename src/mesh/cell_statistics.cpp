@@ -1,6 +1,7 @@
 #include "vrf/mesh/cell_statistics.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -42,18 +43,24 @@ CellStatistics measureCells(const HexMesh& mesh, std::span<const std::uint8_t> c
     for (std::size_t c = begin; c < end; ++c) {
       if (!cellMask.empty() && cellMask[c] == 0) continue;
       const Hex& h = mesh.cells[c];
-      double shortest = std::numeric_limits<double>::infinity();
-      for (const auto& edge : kHexEdges) {
-        const double length = (mesh.points[h[static_cast<std::size_t>(edge[1])]].cast<double>() -
-                               mesh.points[h[static_cast<std::size_t>(edge[0])]].cast<double>())
-                                  .norm();
-        if (length > 0.0) shortest = std::min(shortest, length);
+      // Each corner converted once; the shortest edge compared squared and rooted once (the
+      // root is monotonic, so this is the same number as the shortest of the rooted lengths).
+      std::array<Vec3d, 8> x;
+      Bounds3f b;
+      for (std::size_t k = 0; k < 8; ++k) {
+        const Vec3f& p = mesh.points[h[k]];
+        x[k] = p.cast<double>();
+        b.extend(p);
       }
-      if (std::isfinite(shortest)) {
-        s.shortestEdgeSum += shortest;
+      double shortestSquared = std::numeric_limits<double>::infinity();
+      for (const auto& edge : kHexEdges) {
+        const double squared = (x[edge[1]] - x[edge[0]]).squaredNorm();
+        if (squared > 0.0) shortestSquared = std::min(shortestSquared, squared);
+      }
+      if (std::isfinite(shortestSquared)) {
+        s.shortestEdgeSum += std::sqrt(shortestSquared);
         ++s.measuredCells;
       }
-      const Bounds3f b = cellBounds(mesh, h);
       s.maxDiagonal = std::max(s.maxDiagonal, (b.upper - b.lower).cast<double>().norm());
       s.bounds.extend(b);
     }

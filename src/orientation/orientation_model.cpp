@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
@@ -32,19 +33,24 @@ ReferenceScales measureScales(const mesh::DataArray& gradient, const mesh::DataA
   const std::size_t chunks = (nodes + kGrain - 1) / kGrain;
   std::vector<ReferenceScales> partial(chunks);
   parallelForChunks(nodes, kGrain, [&](std::size_t begin, std::size_t end) {
+    // Maxima of squared norms, rooted once per chunk: the root is monotonic, so these are the
+    // same numbers as the maxima of the norms (Eigen's norm() is the root of squaredNorm()).
     ReferenceScales s;
     for (std::size_t n = begin; n < end; ++n) {
       if (!nodeMask.empty() && nodeMask[n] == 0) continue;
       const Mat3d j = field::gradientAt(gradient, n);
       Mat3d dev = j;
       dev.diagonal().array() -= j.trace() / 3.0;
-      s.sMax = std::max(s.sMax, dev.norm());
+      s.sMax = std::max(s.sMax, dev.squaredNorm());
       if (velocity) {
         const Vec3d u = field::vectorAt(*velocity, n);
-        s.uMax = std::max(s.uMax, u.norm());
-        s.nMax = std::max(s.nMax, tensorNormal(j, u).norm());
+        s.uMax = std::max(s.uMax, u.squaredNorm());
+        s.nMax = std::max(s.nMax, tensorNormal(j, u).squaredNorm());
       }
     }
+    s.uMax = std::sqrt(s.uMax);
+    s.nMax = std::sqrt(s.nMax);
+    s.sMax = std::sqrt(s.sMax);
     partial[begin / kGrain] = s;
   });
   ReferenceScales total;
