@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "vrf/core/error.h"
@@ -24,15 +25,18 @@ namespace {
 /// for any thread count and any split into node ranges.
 ///
 /// The table is built for one range of nodes at a time (a "slab") so that its size stays a
-/// fraction of the connectivity: each slab costs one more read of the cells, which is cheap
-/// next to the corner gradients, while all slabs at once would add 4 bytes per corner (32 per
-/// cell) to the pipeline's memory peak.
+/// fraction of the connectivity: all slabs at once would add 4 bytes per corner (32 per cell)
+/// to the pipeline's memory peak. A slab reads only the cells that touch its nodes' blocks
+/// (NodeCounts), which on a mesh numbered in any spatial order is about its share of the cells.
 template <typename CornerId>
 class CornerSlab {
  public:
-  /// Corners of nodes [first, first + degrees.size()), whose corner counts are `degrees`.
-  CornerSlab(const mesh::HexMesh& mesh, std::size_t first, std::span<const CornerId> degrees)
-      : first_(first), ends_(degrees.size()) {
+  /// Fills the table with the corners of nodes [first, first + degrees.size()), whose corner
+  /// counts are `degrees`, from the cells [cellBegin, cellEnd), which hold all of them. Reuses
+  /// the storage of an earlier fill (fresh pages cost more than writing them).
+  void fill(const mesh::HexMesh& mesh, std::size_t first, std::span<const CornerId> degrees, std::size_t cellBegin,
+            std::size_t cellEnd) {
+    ends_.resize(degrees.size());
     CornerId total = 0;  // At most all corners, which CornerId counts.
     for (std::size_t i = 0; i < degrees.size(); ++i) {
       ends_[i] = total;  // The start of row i; the fill below advances it to the row's end.
@@ -40,38 +44,63 @@ class CornerSlab {
     }
     corners_.resize(total);
     // One serial pass in cell order writes every row already sorted (no per-row sort) and needs
-    // no atomics; the fill is a few instructions per corner, the gradient about two hundred.
+    // no atomics: a few instructions per corner, against some 180 for its gradient.
     const std::size_t count = degrees.size();
-    for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
+    for (std::size_t c = cellBegin; c < cellEnd; ++c) {
       const mesh::Hex& hex = mesh.cells[c];
       for (std::size_t k = 0; k < 8; ++k) {
-        const std::size_t local = static_cast<std::size_t>(hex[k]) - first_;  // Wraps for nodes below the slab.
+        const std::size_t local = static_cast<std::size_t>(hex[k]) - first;  // Wraps for nodes below the slab.
         if (local < count) corners_[ends_[local]++] = static_cast<CornerId>(c * 8 + k);
       }
     }
   }
 
-  /// Corners of node first + i, ascending.
+  /// Corners of the slab's node i, ascending.
   std::span<const CornerId> corners(std::size_t i) const {
     const CornerId begin = i == 0 ? 0 : ends_[i - 1];
     return {corners_.data() + begin, static_cast<std::size_t>(ends_[i] - begin)};
   }
 
  private:
-  std::size_t first_;
   std::vector<CornerId> ends_;  ///< End of each node's row (the start of the next).
   std::vector<CornerId> corners_;
 };
 
-/// Corners per node (a node repeated in a cell counts once per position); CornerId counts all
-/// corners, so no count can wrap.
+/// Nodes per block of NodeCounts' cell ranges.
+constexpr std::size_t kNodeBlock = 4096;
+
+/// Corners per node (a node repeated in a cell counts once per position; CornerId counts all
+/// corners, so no count can wrap), and for each block of kNodeBlock nodes the first and one past
+/// the last cell that touches it.
 template <typename CornerId>
-std::vector<CornerId> cornerDegrees(const mesh::HexMesh& mesh) {
-  std::vector<CornerId> degrees(mesh.nodeCount(), 0);
-  for (const mesh::Hex& hex : mesh.cells)
-    for (const mesh::NodeId n : hex) ++degrees[n];
-  return degrees;
-}
+struct NodeCounts {
+  std::vector<CornerId> degrees;
+  std::vector<std::size_t> blockFirstCell;
+  std::vector<std::size_t> blockEndCell;
+
+  explicit NodeCounts(const mesh::HexMesh& mesh)
+      : degrees(mesh.nodeCount(), 0),
+        blockFirstCell((mesh.nodeCount() + kNodeBlock - 1) / kNodeBlock, mesh.cellCount()),
+        blockEndCell(blockFirstCell.size(), 0) {
+    for (std::size_t c = 0; c < mesh.cellCount(); ++c)
+      for (const mesh::NodeId n : mesh.cells[c]) {
+        ++degrees[n];
+        const std::size_t block = n / kNodeBlock;
+        blockFirstCell[block] = std::min(blockFirstCell[block], c);
+        blockEndCell[block] = c + 1;  // Cells come in ascending order.
+      }
+  }
+
+  /// The cells that touch nodes [first, last), as [begin, end) (empty when none does).
+  std::pair<std::size_t, std::size_t> cellRange(std::size_t first, std::size_t last) const {
+    std::size_t begin = std::numeric_limits<std::size_t>::max(), end = 0;
+    for (std::size_t block = first / kNodeBlock; block * kNodeBlock < last; ++block) {
+      begin = std::min(begin, blockFirstCell[block]);
+      end = std::max(end, blockEndCell[block]);
+    }
+    return {std::min(begin, end), end};
+  }
+};
 
 /// Slabs hold at most this fraction of all corners (and at least kMinSlabCorners), so the table
 /// adds about an eighth of 4 bytes per corner to the memory peak (two slabs are alive at once).
@@ -175,10 +204,12 @@ bool nodeGradient(const mesh::HexMesh& mesh, const float* velocity, std::size_t 
 
 template <typename CornerId>
 std::uint64_t gradientBySlabs(const mesh::HexMesh& mesh, const mesh::DataArray& velocity, std::size_t grain,
-                              float* gradient) {
-  const std::vector<CornerId> degrees = cornerDegrees<CornerId>(mesh);
+                              std::uint64_t cornersPerSlab, float* gradient) {
+  const NodeCounts<CornerId> counts(mesh);
+  const std::vector<CornerId>& degrees = counts.degrees;
   const std::uint64_t totalCorners = std::uint64_t{8} * mesh.cellCount();
-  const std::uint64_t slabCorners = std::max(kMinSlabCorners, (totalCorners + kSlabsPerMesh - 1) / kSlabsPerMesh);
+  const std::uint64_t slabCorners =
+      cornersPerSlab > 0 ? cornersPerSlab : std::max(kMinSlabCorners, (totalCorners + kSlabsPerMesh - 1) / kSlabsPerMesh);
   // Whole nodes up to slabCorners (a node with more corners than that gets a slab alone).
   const auto slabEnd = [&](std::size_t first) {
     std::size_t last = first;
@@ -186,22 +217,24 @@ std::uint64_t gradientBySlabs(const mesh::HexMesh& mesh, const mesh::DataArray& 
     while (last < degrees.size() && (last == first || corners + degrees[last] <= slabCorners)) corners += degrees[last++];
     return last;
   };
-  const auto buildSlab = [&](std::size_t first, std::size_t last) {
-    return std::make_unique<const CornerSlab<CornerId>>(mesh, first, std::span(degrees).subspan(first, last - first));
+  const auto fillSlab = [&](CornerSlab<CornerId>& slab, std::size_t first, std::size_t last) {
+    const auto [cellBegin, cellEnd] = counts.cellRange(first, last);
+    slab.fill(mesh, first, std::span(degrees).subspan(first, last - first), cellBegin, cellEnd);
   };
+  CornerSlab<CornerId> slab;
+  CornerSlab<CornerId> next;
   std::size_t first = 0;
   std::size_t last = slabEnd(first);
-  std::unique_ptr<const CornerSlab<CornerId>> slab = buildSlab(first, last);
+  fillSlab(slab, first, last);
   std::atomic<std::uint64_t> missing{0};
   while (first < degrees.size()) {
-    // Task 0 builds the next slab (a serial pass over the cells) while the other tasks compute
+    // Task 0 fills the next slab (a serial pass over its cells) while the other tasks compute
     // this slab's nodes, chunk by fixed chunk; the two share nothing but the read-only mesh.
     const std::size_t nextLast = slabEnd(last);
-    std::unique_ptr<const CornerSlab<CornerId>> next;
     const std::size_t chunks = (last - first + grain - 1) / grain;
     parallelForChunks(1 + chunks, 1, [&](std::size_t task, std::size_t) {
       if (task == 0) {
-        if (last < nextLast) next = buildSlab(last, nextLast);
+        if (last < nextLast) fillSlab(next, last, nextLast);
         return;
       }
       const std::size_t begin = first + (task - 1) * grain;
@@ -209,7 +242,7 @@ std::uint64_t gradientBySlabs(const mesh::HexMesh& mesh, const mesh::DataArray& 
       std::uint64_t without = 0;
       std::array<double, 9> j;
       for (std::size_t n = begin; n < end; ++n) {
-        if (!nodeGradient(mesh, velocity.values.data(), n, slab->corners(n - first), j)) {
+        if (!nodeGradient(mesh, velocity.values.data(), n, slab.corners(n - first), j)) {
           ++without;  // J stays zero.
           continue;
         }
@@ -218,7 +251,7 @@ std::uint64_t gradientBySlabs(const mesh::HexMesh& mesh, const mesh::DataArray& 
       }
       missing.fetch_add(without, std::memory_order_relaxed);  // A count: the same in any order.
     });
-    slab = std::move(next);
+    std::swap(slab, next);
     first = last;
     last = nextLast;
   }
@@ -253,7 +286,8 @@ const mesh::DataArray& findVelocity(const mesh::HexMesh& mesh, const GradientOpt
   return *velocity;
 }
 
-GradientResult computeNodalGradient(const mesh::HexMesh& mesh, const mesh::DataArray& velocity, std::size_t grain) {
+GradientResult computeNodalGradient(const mesh::HexMesh& mesh, const mesh::DataArray& velocity, std::size_t grain,
+                                    std::uint64_t cornersPerSlab) {
   checkNodalArray(mesh, velocity, 3, "mesh");
   GradientResult result;
   result.gradient.name = std::string(kVelocityGradientName);
@@ -263,8 +297,8 @@ GradientResult computeNodalGradient(const mesh::HexMesh& mesh, const mesh::DataA
   // cells), else 64-bit.
   const bool narrow = mesh.cellCount() < (std::size_t{std::numeric_limits<std::uint32_t>::max()} + 1) / 8;
   result.nodesWithoutValidCorner =
-      narrow ? gradientBySlabs<std::uint32_t>(mesh, velocity, grain, result.gradient.values.data())
-             : gradientBySlabs<std::uint64_t>(mesh, velocity, grain, result.gradient.values.data());
+      narrow ? gradientBySlabs<std::uint32_t>(mesh, velocity, grain, cornersPerSlab, result.gradient.values.data())
+             : gradientBySlabs<std::uint64_t>(mesh, velocity, grain, cornersPerSlab, result.gradient.values.data());
   return result;
 }
 

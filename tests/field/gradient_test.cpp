@@ -5,12 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <functional>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "support/test_meshes.h"
 #include "vrf/core/error.h"
@@ -176,6 +178,60 @@ TEST(Gradient, SameBitsForOneAndTwoThreads) {
   }
   ASSERT_EQ(one.size(), two.size());
   EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
+}
+
+// The node-to-corner table is built for one range of nodes at a time; the split must neither
+// lose nor reorder a node's corners. 16 x 32 x 16 cells: 9,537 nodes in three blocks of the
+// table's cell ranges. With the cells in a random order every slab reads nearly all cells, and
+// the sum of a node runs in another order, so that result agrees with the ordered one only to
+// rounding.
+TEST(Gradient, SameBitsForAnySlabSize) {
+  mesh::HexMesh ordered = structuredMesh(16, 32, 16, twistedAnnulus);
+  addVelocity(ordered, smoothU);
+  mesh::HexMesh shuffled = ordered;
+  std::shuffle(shuffled.cells.begin(), shuffled.cells.end(), std::mt19937_64(3));
+  std::vector<float> reference[2];
+  for (int which = 0; which < 2; ++which) {
+    const mesh::HexMesh& m = which == 0 ? ordered : shuffled;
+    const mesh::DataArray& u = *m.pointData.find("velocity");
+    reference[which] = computeNodalGradient(m, u).gradient.values;  // One slab: 2^22 corners at least.
+    for (const std::uint64_t cornersPerSlab : {1u, 37u, 5000u, 40000u}) {
+      ThreadLimit limit(2);
+      const std::vector<float> split = computeNodalGradient(m, u, 64, cornersPerSlab).gradient.values;
+      ASSERT_EQ(split.size(), reference[which].size());
+      EXPECT_EQ(std::memcmp(split.data(), reference[which].data(), split.size() * sizeof(float)), 0)
+          << (which == 0 ? "ordered" : "shuffled") << " cells, " << cornersPerSlab << " corners per slab";
+    }
+  }
+  double worst = 0.0;
+  for (std::size_t i = 0; i < reference[0].size(); ++i)
+    worst = std::max(worst, double(std::abs(reference[0][i] - reference[1][i])) / (1.0 + double(std::abs(reference[0][i]))));
+  EXPECT_LT(worst, 4e-7);  // A float rounding of the same value, not a lost or extra corner.
+}
+
+// A cell that repeats a node (a hexahedron collapsed along an edge, as some meshers write
+// prisms) lists that node at two corners, both collapsed (det = 0) and skipped; the node's other
+// cells and the collapsed cell's other corners still count, and a linear field is reproduced
+// exactly at every node.
+TEST(Gradient, RepeatedNodeInACellKeepsLinearFieldsExact) {
+  mesh::HexMesh m = structuredMesh(2, 2, 1, [](double s, double t, double w) { return Vec3d(s, t + 0.2 * s, w); });
+  mesh::Hex& collapsed = m.cells[0];
+  collapsed[5] = collapsed[6];  // Top edge 5-6 collapsed onto the centre node, shared by all four cells.
+  const Mat3d j0 = generalLinear();
+  addVelocity(m, [&](const Vec3d& x) { return Vec3d(j0 * x + Vec3d(1.0, 0.5, -2.0)); });
+  const GradientResult g = computeVelocityGradient(m);
+  std::size_t used = 0;
+  for (std::size_t n = 0; n < m.nodeCount(); ++n) {
+    const bool inSomeCell = std::any_of(m.cells.begin(), m.cells.end(), [&](const mesh::Hex& h) {
+      return std::find(h.begin(), h.end(), mesh::NodeId(n)) != h.end();
+    });
+    if (!inSomeCell) continue;
+    ++used;
+    EXPECT_LT((gradientAt(g.gradient, n) - j0).cwiseAbs().maxCoeff(), 2e-5) << "node " << n;
+  }
+  EXPECT_EQ(used, m.nodeCount());  // The collapsed cell's old node 5 is still in cell 1.
+  EXPECT_EQ(std::count(collapsed.begin(), collapsed.end(), collapsed[6]), 2);
+  EXPECT_EQ(g.nodesWithoutValidCorner, 0u);
 }
 
 TEST(Gradient, TakesGradientFromMeshArray) {

@@ -16,8 +16,10 @@
 ///    collapsed corners, whose inverse map is least accurate, count least. Boundary nodes have
 ///    cells on one side only and are first order.
 /// Corners with det <= 0 (inverted/degenerate cells that validation let through) are skipped.
-/// Parallel over nodes via a node-to-cell incidence table; each node's sum runs in ascending cell
-/// order, so the result is bitwise identical for any thread count.
+/// Parallel over nodes via a node-to-corner table built for one range of nodes at a time (so the
+/// table adds about 4 bytes per cell to the memory peak, not 36); each node's sum runs in the
+/// order of its corners in the mesh, so the result is bitwise identical for any thread count.
+/// Computed in double (the corner terms as du adj(dx), no division per corner), stored in float.
 
 #include <array>
 #include <cstdint>
@@ -57,8 +59,10 @@ const mesh::DataArray& findVelocity(const mesh::HexMesh& mesh, const GradientOpt
 GradientResult computeVelocityGradient(const mesh::HexMesh& mesh, const GradientOptions& options = {});
 
 /// Computes the nodal gradient of the given 3-component nodal field (one tuple per node).
+/// `cornersPerSlab` bounds the node-to-corner table built at a time (0: an eighth of the mesh's
+/// corners, at least 2^22); the result is bitwise the same for any value and any `grain`.
 GradientResult computeNodalGradient(const mesh::HexMesh& mesh, const mesh::DataArray& velocity,
-                                    std::size_t grain = 1u << 13);
+                                    std::size_t grain = 1u << 13, std::uint64_t cornersPerSlab = 0);
 
 /// Per-corner gradient of one cell: J at corner `corner` from coordinates and velocities of its
 /// 8 nodes; writes the corner Jacobian determinant to `det` (J is zero if det <= 0).
