@@ -103,8 +103,8 @@ struct NodeCounts {
 };
 
 /// Slabs hold at most this fraction of all corners (and at least kMinSlabCorners), so the table
-/// adds about an eighth of 4 bytes per corner to the memory peak (two slabs are alive at once).
-constexpr std::uint64_t kSlabsPerMesh = 8;
+/// adds about a sixteenth of 4 bytes per corner, twice (two slabs are alive at once), to the memory peak.
+constexpr std::uint64_t kSlabsPerMesh = 16;
 constexpr std::uint64_t kMinSlabCorners = std::uint64_t{1} << 22;
 
 /// (-1)^(number of coordinates at 1) of corner k: the determinant sign of flipping the edges that

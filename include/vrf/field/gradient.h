@@ -59,7 +59,7 @@ const mesh::DataArray& findVelocity(const mesh::HexMesh& mesh, const GradientOpt
 GradientResult computeVelocityGradient(const mesh::HexMesh& mesh, const GradientOptions& options = {});
 
 /// Computes the nodal gradient of the given 3-component nodal field (one tuple per node).
-/// `cornersPerSlab` bounds the node-to-corner table built at a time (0: an eighth of the mesh's
+/// `cornersPerSlab` bounds the node-to-corner table built at a time (0: a sixteenth of the mesh's
 /// corners, at least 2^22); the result is bitwise the same for any value and any `grain`.
 GradientResult computeNodalGradient(const mesh::HexMesh& mesh, const mesh::DataArray& velocity,
                                     std::size_t grain = 1u << 13, std::uint64_t cornersPerSlab = 0);
