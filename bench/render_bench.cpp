@@ -5,7 +5,11 @@
 //
 //   build/release/bench/render_bench [--cells-r 32] [--cells-theta 512] [--cells-z 64]
 //                                    [--size 1024] [--reps 3] [--threads N] [--model tensor|eigen]
-//                                    [--traversal both|face-walk|all-hits]
+//                                    [--traversal both|face-walk|all-hits] [--step-factor F]
+//
+// --step-factor multiplies the sampling step: two runs with different factors have the same
+// intervals and different sample counts, which splits a profile into per-interval and per-sample
+// cost.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -41,6 +45,7 @@ Summary summarize(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int nr = 32, ntheta = 512, nz = 64, size = 1024, reps = 3, threads = 0;
+  double stepFactor = 1.0;
   std::string model = "tensor", traversalChoice = "both";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
@@ -52,6 +57,7 @@ int main(int argc, char** argv) {
     else if (key == "--reps") reps = std::stoi(value);
     else if (key == "--threads") threads = std::stoi(value);
     else if (key == "--model") model = value;
+    else if (key == "--step-factor" && std::stod(value) > 0.0) stepFactor = std::stod(value);
     else if (key == "--traversal" && (value == "both" || value == "face-walk" || value == "all-hits"))
       traversalChoice = value;
     else {
@@ -79,7 +85,8 @@ int main(int argc, char** argv) {
   start = Clock::now();
   const vrf::render::PreparedField field = vrf::render::prepareField(mesh, scene, "bench");
   const double pipelineSeconds = seconds(start);
-  const vrf::render::RenderParameters parameters = vrf::render::resolveParameters(scene, field);
+  vrf::render::RenderParameters parameters = vrf::render::resolveParameters(scene, field);
+  parameters.step *= stepFactor;
   const vrf::render::Camera camera(vrf::render::resolveCamera(scene, field.bounds, vrf::render::meshFramingPoints(mesh.points, field.bounds, nullptr)), size, size);
   const std::size_t fieldBytes = mesh.memoryBytes() + field.gradient.values.capacity() * sizeof(float);
 

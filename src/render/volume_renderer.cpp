@@ -58,7 +58,7 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   };
 
   const SampleShader shader(p, cameraRay.direction);
-  CellSampler sampler(field_, p, shader);
+  CellSampler sampler(field_, p, shader, cameraRay.origin, cameraRay.direction);
   SegmentCompositor compositor(p.earlyTermination, p.depthThreshold);
   StretchSegments<SegmentCompositor> segments(p.step, compositor);
   const mesh::HexMesh& mesh = *field_.mesh;
@@ -67,11 +67,11 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   const double lastUsefulT = ownedEnd + p.step;
   integrateRay(
       traversal_, ray, SampleLattice(p.step), lastUsefulT, segments,
-      [&](mesh::CellId cell) { sampler.load(mesh.cells[cell]); },
+      [&](const accel::CellInterval& interval) { sampler.load(mesh.cells[interval.cell], interval.tIn, interval.tOut); },
       [&](double t) {
         // A sample another rank evaluates still bounds this rank's neighbouring segments.
         if (!owned(t)) return segments.pass(t);
-        const SampleOptics optics = sampler.evaluate(cameraRay.origin + t * cameraRay.direction, result.newtonFailures);
+        const SampleOptics optics = sampler.evaluate(t, result.newtonFailures);
         ++result.samples;
         return segments.take(t, optics);
       },

@@ -61,7 +61,7 @@ Walk walk(double lastUsefulT) {
   StretchSegments<SegmentRecorder> segments(0.2, w.recorder);
   integrateRay(
       traversal, accel::Ray{}, SampleLattice(0.2), lastUsefulT, segments,
-      [&](mesh::CellId cell) { w.loaded.push_back(cell); },
+      [&](const accel::CellInterval& interval) { w.loaded.push_back(interval.cell); },
       [&](double t) {
         w.samples.push_back(t);
         return segments.take(t, {});

@@ -4,6 +4,8 @@
 /// with the degenerate-case handling of §1.2: ISO where |u| <= eps_u U_ref, otherwise
 /// ORIENTED(n/|n|, c) with confidence c = |n|^2 / (|n|^2 + s0^2).
 
+#include <cmath>
+
 #include "vrf/core/types.h"
 #include "vrf/orientation/orientation_state.h"
 
@@ -44,6 +46,27 @@ inline OrientationState tensorState(const Mat3d& j, const Vec3d& u, const Tensor
   if (!(n2 > 0.0)) return OrientationState::iso();
   const double c = n2 / (n2 + p.s0 * p.s0);
   return OrientationState::oriented(n * (1.0 / std::sqrt(n2)), c, FlakeCase::Case1);
+}
+
+/// tensorState for the renderer's float sample path: J (row-major, 9 floats) and u (3 floats) as
+/// interpolated from the float node data, the normal formed in float (the data carry no more than
+/// float precision) and only the result widened. One square root for |u| and one for |n|.
+inline OrientationState tensorStateFromFloats(const float* j, const float* u, const TensorParams& p) {
+  const float speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  if (!(static_cast<double>(speed) > p.epsU * p.uRef) || !(speed > 0.0f)) return OrientationState::iso();
+  const float inverseSpeed = 1.0f / speed;
+  const float h0 = u[0] * inverseSpeed, h1 = u[1] * inverseSpeed, h2 = u[2] * inverseSpeed;
+  // 2 D u^ = (J + J^T) u^, row by row.
+  const float d0 = (j[0] + j[0]) * h0 + (j[1] + j[3]) * h1 + (j[2] + j[6]) * h2;
+  const float d1 = (j[3] + j[1]) * h0 + (j[4] + j[4]) * h1 + (j[5] + j[7]) * h2;
+  const float d2 = (j[6] + j[2]) * h0 + (j[7] + j[5]) * h1 + (j[8] + j[8]) * h2;
+  const float along = h0 * d0 + h1 * d1 + h2 * d2;
+  const float n0 = d0 - along * h0, n1 = d1 - along * h1, n2 = d2 - along * h2;
+  const double squared = static_cast<double>(n0 * n0 + n1 * n1 + n2 * n2);
+  if (!(squared > 0.0)) return OrientationState::iso();
+  const double c = squared / (squared + p.s0 * p.s0);
+  const double scale = 1.0 / std::sqrt(squared);
+  return OrientationState::oriented(Vec3d(n0, n1, n2) * scale, c, FlakeCase::Case1);
 }
 
 }  // namespace vrf::orientation

@@ -14,7 +14,7 @@
 namespace vrf::render {
 
 /// Walks `ray` through `traversal`: each interval is announced to `segments`
-/// (StretchSegments::enterInterval), then, if the interval holds lattice points, `loadCell(cell)`
+/// (StretchSegments::enterInterval), then, if the interval holds lattice points, `loadCell(interval)`
 /// is called once and `sample(t)` for each of its lattice points in order; at the end
 /// `segments.finish()`. Intervals starting after `lastUsefulT` stop the walk (nothing is left to
 /// evaluate there), as does any callback returning false. The callbacks are template parameters,
@@ -29,7 +29,7 @@ void integrateRay(const accel::CellTraversal& traversal, const accel::Ray& ray, 
     if (!segments.enterInterval(interval.tIn, interval.tOut)) return false;
     const double first = lattice.firstAtOrAfter(interval.tIn);
     if (lattice.point(first) >= interval.tOut) return true;  // no sample in this cell
-    loadCell(interval.cell);
+    loadCell(interval);
     return lattice.forEach(first, interval.tOut, sample);
   });
   traversal.intervals(ray, sink, stats);
