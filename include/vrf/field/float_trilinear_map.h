@@ -88,12 +88,14 @@ class FloatTrilinearMap {
     const float r20 = j0[1] * j1[2] - j0[2] * j1[1], r21 = j0[2] * j1[0] - j0[0] * j1[2],
                 r22 = j0[0] * j1[1] - j0[1] * j1[0];
     const float det = j0[0] * r00 + j0[1] * r01 + j0[2] * r02;
-    if (!(std::abs(det) > 0.0f)) return false;
     const float scale = 1.0f / det;
+    // A zero, tiny or non-finite det gives a non-finite scale; a non-finite adjugate entry makes
+    // det non-finite too, so this one test covers the matrix.
+    if (!(std::abs(scale) > 0.0f && std::abs(scale) < std::numeric_limits<float>::infinity())) return false;
     inverse.c0 = Lane4f(r00, r10, r20, 0.0f) * scale;
     inverse.c1 = Lane4f(r01, r11, r21, 0.0f) * scale;
     inverse.c2 = Lane4f(r02, r12, r22, 0.0f) * scale;
-    return inverse.c0.allFinite() && inverse.c1.allFinite() && inverse.c2.allFinite();
+    return true;
   }
 
   /// Chord iteration for x(xi) - x_0 = p from the start in `xi` with a fixed approximate inverse

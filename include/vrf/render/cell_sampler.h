@@ -97,23 +97,28 @@ class CellSampler {
     hex_ = &hex;
     const Vec3f& first = mesh.points[hex[0]];
     std::array<field::Lane4f, 8> local;
+    // A float difference is the correctly rounded exact difference: 6e-8 of the cell's size.
     for (std::size_t i = 0; i < 8; ++i) {
-      const std::size_t n = hex[i];
-      // A float difference is the correctly rounded exact difference: 6e-8 of the cell's size.
-      const Vec3f& x = mesh.points[n];
+      const Vec3f& x = mesh.points[hex[i]];
       local[i] = field::Lane4f(x.x() - first.x(), x.y() - first.y(), x.z() - first.z(), 0.0f);
-      if (!flake_) {
-        scalar_[i] = field_.scalar[n];
-      } else if (nodePlacement_) {
-        states_[i] = field_.nodeStates.state(n);
-      } else {
-        const float* g = gradientValues_ + 9 * n;
-        const float* velocity = velocityValues_ != nullptr ? velocityValues_ + 3 * n : nullptr;
-        flakeBlock_.value[i][0] = field::Lane4f(g[0], g[1], g[2], g[3]);
-        flakeBlock_.value[i][1] = field::Lane4f(g[4], g[5], g[6], g[7]);
-        flakeBlock_.value[i][2] = velocity != nullptr ? field::Lane4f(g[8], velocity[0], velocity[1], velocity[2])
-                                                      : field::Lane4f(g[8], 0.0f, 0.0f, 0.0f);
+    }
+    // One loop per model, so that the node loops carry no branches.
+    if (!flake_) {
+      for (std::size_t i = 0; i < 8; ++i) scalar_[i] = field_.scalar[hex[i]];
+    } else if (nodePlacement_) {
+      for (std::size_t i = 0; i < 8; ++i) states_[i] = field_.nodeStates.state(hex[i]);
+    } else {
+      for (std::size_t i = 0; i < 8; ++i) {
+        const float* g = gradientValues_ + 9 * std::size_t{hex[i]};
+        flakeBlock_.value[i][0] = Eigen::Map<const field::Lane4f>(g);
+        flakeBlock_.value[i][1] = Eigen::Map<const field::Lane4f>(g + 4);
+        flakeBlock_.value[i][2] = field::Lane4f(g[8], 0.0f, 0.0f, 0.0f);
       }
+      if (velocityValues_ != nullptr)
+        for (std::size_t i = 0; i < 8; ++i) {
+          const float* velocity = velocityValues_ + 3 * std::size_t{hex[i]};
+          flakeBlock_.value[i][2].tail<3>() = Eigen::Map<const Eigen::Array3f>(velocity);
+        }
     }
     floatMap_.assign(local);
     doubleMapReady_ = false;
