@@ -121,6 +121,7 @@ for target in "${fuzz_targets[@]}"; do
     ppm_fuzz) cp "$seeds"/*.ppm "$work"/ ;;
     exodus_fuzz) cp tests/data/real/*.exo "$work"/ ;;
     cgns_fuzz) cp tests/data/real/*.cgns "$work"/ ;;
+    vrfcache_fuzz) cp tests/fuzz/seeds/vrfcache/*.vrfcache "$work"/ ;;
     *) echo "fuzz: $target has no seed rule in tools/test.sh"; exit 1 ;;
   esac
   if [ -z "$(ls -A "$work")" ]; then echo "fuzz: $target has no seeds"; exit 1; fi

@@ -307,7 +307,57 @@ FaceTopology::FaceTopology(const mesh::HexMesh& mesh, const FaceTopologyOptions&
                     "face shared by more than two cells (non-conforming mesh)");
   }
   interiorFaces_ = totals.interior.load();
+  collectBoundaryFaces();
+}
 
+FaceTopology FaceTopology::fromStored(std::size_t cells, std::span<const mesh::CellId> neighbourCells,
+                                      std::span<const std::uint8_t> neighbourFaces, const std::string& source) {
+  if (neighbourCells.size() != cells * 6 || neighbourFaces.size() != cells * 6)
+    throwInputError(source, "face table", "has " + std::to_string(neighbourCells.size()) + " and " +
+                                          std::to_string(neighbourFaces.size()) + " entries for " +
+                                          std::to_string(cells) + " cells (6 per cell)");
+  FaceTopology topology;
+  topology.faceCount_ = cells * 6;
+  topology.neighbourCell_ = std::make_unique_for_overwrite<mesh::CellId[]>(topology.faceCount_);
+  topology.neighbourFace_ = std::make_unique_for_overwrite<std::uint8_t[]>(topology.faceCount_);
+  // A table the walk can trust: every neighbour a cell of the mesh, every face number 0..5, and
+  // every pairing mutual (the walk steps back across the face it came in by). The first face
+  // that breaks it, in (cell, face) order, is reported.
+  std::atomic<std::uint64_t> firstBad{std::numeric_limits<std::uint64_t>::max()};
+  std::atomic<std::size_t> boundaryFaces{0};
+  parallelForChunks(topology.faceCount_, std::size_t{1} << 18, [&](std::size_t begin, std::size_t end) {
+    std::copy(neighbourCells.begin() + static_cast<std::ptrdiff_t>(begin),
+              neighbourCells.begin() + static_cast<std::ptrdiff_t>(end), topology.neighbourCell_.get() + begin);
+    std::copy(neighbourFaces.begin() + static_cast<std::ptrdiff_t>(begin),
+              neighbourFaces.begin() + static_cast<std::ptrdiff_t>(end), topology.neighbourFace_.get() + begin);
+    std::size_t boundary = 0;
+    for (std::size_t f = begin; f < end; ++f) {
+      const mesh::CellId other = neighbourCells[f];
+      if (other == kNoCell) {
+        ++boundary;
+        continue;
+      }
+      const std::uint8_t otherFace = neighbourFaces[f];
+      const std::size_t back = std::size_t{other} * 6 + otherFace;
+      if (other >= cells || otherFace >= 6 || neighbourCells[back] != f / 6 || neighbourFaces[back] != f % 6) {
+        std::uint64_t seen = firstBad.load();
+        while (f < seen && !firstBad.compare_exchange_weak(seen, f)) {
+        }
+        break;
+      }
+    }
+    boundaryFaces += boundary;
+  });
+  if (const std::uint64_t f = firstBad.load(); f != std::numeric_limits<std::uint64_t>::max())
+    throwInputError(source, "face table: cell " + std::to_string(f / 6) + " face " + std::to_string(f % 6),
+                    "names a neighbour that is not a cell of the mesh or does not name it back");
+  topology.interiorFaces_ = (topology.faceCount_ - boundaryFaces.load()) / 2;
+  topology.collectBoundaryFaces();
+  return topology;
+}
+
+void FaceTopology::collectBoundaryFaces() {
+  const std::size_t cells = faceCount_ / 6;
   // Boundary faces in (cell, face) order: counted per fixed chunk of cells, then each chunk
   // writes from its own offset.
   constexpr std::size_t kBoundaryChunk = std::size_t{1} << 16;

@@ -98,6 +98,17 @@ double visitBoundaryFace(void* user, std::uint32_t prim, double tFar) {
 
 FaceWalkTraversal::FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry)
     : geometry_(std::move(geometry)), topology_(timedTopology(geometry_->mesh(), topologySeconds_)) {
+  buildBoundaryBvh();
+}
+
+FaceWalkTraversal::FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry, FaceTopology topology)
+    : geometry_(std::move(geometry)), topology_(std::move(topology)) {
+  if (topology_.neighbourCells().size() != geometry_->mesh().cellCount() * 6)
+    throw InternalError("face walk: the given face table is not the mesh's");
+  buildBoundaryBvh();
+}
+
+void FaceWalkTraversal::buildBoundaryBvh() {
   // Boundary triangles are numbered 2 face + which in 32 bits (the entry search's prims).
   const std::size_t faces = topology_.boundaryFaces().size();
   if (faces == 0 || faces > std::numeric_limits<std::uint32_t>::max() / 2) {
@@ -237,6 +248,10 @@ std::unique_ptr<CellTraversal> makeCellTraversal(const mesh::HexMesh& mesh, Trav
     case TraversalKind::FaceWalk: break;
   }
   return std::make_unique<FaceWalkTraversal>(std::move(geometry));
+}
+
+std::unique_ptr<CellTraversal> makeFaceWalkTraversal(const mesh::HexMesh& mesh, FaceTopology topology) {
+  return std::make_unique<FaceWalkTraversal>(std::make_shared<const CellGeometry>(mesh), std::move(topology));
 }
 
 }  // namespace vrf::accel

@@ -15,5 +15,6 @@ void registerRenderCommand(CLI::App& app);
 void registerCompareCommand(CLI::App& app);
 void registerCameraCommand(CLI::App& app);
 void registerPartitionCommand(CLI::App& app);
+void registerPrepareCommand(CLI::App& app);
 
 }  // namespace vrf::app

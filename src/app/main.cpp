@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   vrf::app::registerCompareCommand(app);
   vrf::app::registerCameraCommand(app);
   vrf::app::registerPartitionCommand(app);
+  vrf::app::registerPrepareCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -12,6 +12,7 @@
 #include "vrf/io/mesh_counts.h"
 #include "vrf/io/read_limits.h"
 #include "vrf/mesh/hex_mesh.h"
+#include "vrf/io/prepared_cache.h"
 #include "vrf/io/pvtu_reader.h"
 #include "vrf/io/vtk_legacy_reader.h"
 #include "vrf/io/time_series.h"
@@ -78,6 +79,10 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
     if (format) *format = "vtm";
     return readVtm(path, limits, notes);
   }
+  if (isPreparedCachePath(path)) {
+    if (format) *format = "vrfcache";
+    return std::move(readPreparedCache(path, limits).mesh);
+  }
   if (isTimeSeriesPath(path))
     throwInputError(path.string(), "", "a time series, not one mesh: `vrf render` renders it frame by frame");
   if (isParallelXmlStructuredPath(path)) {
@@ -100,7 +105,7 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
   }
   if (ext != ".vtk" && ext != ".vtu" && !isXmlStructuredPath(path))
     throwInputError(path.string(), "", "unknown mesh format '" + ext +
-                                           "' (expected .vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti, .vtm, .case, .exo, .e, .ex2 or .cgns)");
+                                           "' (expected .vtk, .vtu, .pvtu, .vts, .vtr, .vti, .pvts, .pvtr, .pvti, .vtm, .case, .exo, .e, .ex2, .cgns or .vrfcache)");
   if (ext == ".vtk") checkLegacyHead(path, limits);
   // Mapped, not copied: the readers decode straight from the page cache.
   const MappedFile file(path);

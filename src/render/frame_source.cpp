@@ -11,6 +11,7 @@
 #include "vrf/distributed/domain_loading.h"
 #include "vrf/gen/generator.h"
 #include "vrf/io/mesh_reader.h"
+#include "vrf/io/prepared_cache.h"
 #include "vrf/parallel/binary_swap.h"
 #include "vrf/parallel/collective_failure.h"
 #include "vrf/parallel/compositing.h"
@@ -63,6 +64,19 @@ class SerialFrameSource final : public FrameSource {
   SerialFrameSource(const SceneDesc& scene, const RenderJobOptions& options) : scene_(scene), options_(options) {}
 
   bool load(int timestep, std::size_t storedStep) override {
+    if (timestep < 0 && storedStep == 0 && scene_.input.generator.empty() &&
+        io::isPreparedCachePath(scene_.input.file)) {
+      // A prepared cache (adaptSceneToPreparedCache checked it against the scene): the mesh,
+      // its data and the face table as `vrf prepare` left them, validated then.
+      const fs::path path = resolveInputPath(options_.sceneDirectory, scene_.input.file);
+      io::PreparedCacheContents cache = io::readPreparedCache(path);
+      mesh_ = std::move(cache.mesh);
+      storedFaceTable_ = {std::move(cache.neighbourCells), std::move(cache.neighbourFaces)};
+      source_ = path.string();
+      if (mesh_.cells.empty()) throwInputError(source_, "cells", "the mesh has no cells to render");
+      loaded_ = true;
+      return true;
+    }
     if (timestep < 0 && storedStep == 0) {
       mesh_ = loadInput(scene_, options_, source_);
       if (mesh_.cells.empty()) throwInputError(source_, "cells", "the mesh has no cells to render");

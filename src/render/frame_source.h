@@ -9,6 +9,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "vrf/image/image.h"
 #include "vrf/mesh/hex_mesh.h"
@@ -32,6 +34,13 @@ class FrameSource {
   /// What load() produced: this process's mesh and the name of its input.
   const mesh::HexMesh& mesh() const { return mesh_; }
   const std::string& source() const { return source_; }
+  /// The face-neighbour table that came with the mesh (a prepared cache); empty otherwise.
+  /// Handed over once: the caller builds the traversal from it.
+  struct StoredFaceTable {
+    std::vector<mesh::CellId> neighbourCells;
+    std::vector<std::uint8_t> neighbourFaces;
+  };
+  StoredFaceTable takeStoredFaceTable() { return std::exchange(storedFaceTable_, {}); }
   /// Cells of the whole mesh (over all ranks).
   virtual std::size_t globalCells() const = 0;
   /// For prepareField: null in one process.
@@ -58,6 +67,7 @@ class FrameSource {
  protected:
   mesh::HexMesh mesh_;
   std::string source_;
+  StoredFaceTable storedFaceTable_;
 };
 
 /// The frame source for one process (`communicator` null) or for this rank of `communicator`.

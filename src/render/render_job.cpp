@@ -1,7 +1,5 @@
 #include "vrf/render/render_job.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cctype>
@@ -10,7 +8,6 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <vector>
 #include <nlohmann/json.hpp>
@@ -34,6 +31,8 @@
 #include "vrf/render/framing_points.h"
 #include "vrf/render/scene_input.h"
 #include "vrf/render/series_input.h"
+#include "vrf/render/phase_progress.h"
+#include "vrf/render/prepared_cache.h"
 #include "vrf/render/stored_steps.h"
 #include "vrf/render/work_budget.h"
 
@@ -46,35 +45,6 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
-
-/// Progress on stderr: percent, elapsed and ETA, redrawn in place; only on a terminal.
-class ProgressLine {
- public:
-  ProgressLine(bool enabled, std::string label) : enabled_(enabled && ::isatty(2)), label_(std::move(label)) {}
-  void update(double fraction) {
-    if (!enabled_) return;
-    std::lock_guard lock(mutex_);
-    const int percent = static_cast<int>(fraction * 100.0);
-    if (percent == last_) return;
-    last_ = percent;
-    const double elapsed = secondsSince(start_);
-    const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-    std::fprintf(stderr, "\r%s %3d%%  elapsed %.1fs  ETA %.1fs ", label_.c_str(), percent, elapsed, eta);
-    std::fflush(stderr);
-  }
-  ~ProgressLine() {
-    if (enabled_ && last_ >= 0) std::fprintf(stderr, "\r\033[K");
-  }
-  ProgressLine(const ProgressLine&) = delete;
-  ProgressLine& operator=(const ProgressLine&) = delete;
-
- private:
-  bool enabled_;
-  std::string label_;
-  std::mutex mutex_;
-  int last_ = -1;
-  Clock::time_point start_ = Clock::now();
-};
 
 std::string cameraJson(const CameraDesc& c) {
   const auto v = [](const Vec3d& x) { return nlohmann::json{x.x(), x.y(), x.z()}; };
@@ -294,6 +264,9 @@ void writeTimings(const RenderReport& report, int frames, OutputPlan& plan, std:
       {"cells", report.cells},
       {"frames", frames},
       {"traversal_builds", report.traversalBuilds},
+      // Whether the input was a prepared cache (vrf prepare), and when the first frame's rays began.
+      {"input_cache", report.inputCache},
+      {"seconds_to_first_render", report.firstRenderStart},
       {"times",
        {{"load", t.load}, {"pipeline", t.pipeline}, {"bvh", t.bvh}, {"render", t.render}, {"composite", t.composite},
         {"write", t.write}, {"total", t.total}}},
@@ -333,6 +306,8 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       series ? std::nullopt : findStoredSteps(scene, options.sceneDirectory);
   if (stored) options.timestepsMayChangeMesh = stored->meshMayChange;
   ThreadLimit limit(scene.threads);
+  // A prepared cache names its stored arrays in the scene; stale or mismatched ones stop here.
+  const bool cachedInput = adaptSceneToPreparedCache(scene, options.sceneDirectory, comm ? comm->size() : 1);
   // Everything that differs between one process and one rank of many lives behind this.
   const std::unique_ptr<FrameSource> frameSource = makeFrameSource(scene, options, comm);
   report.threads = activeThreadCount();
@@ -361,6 +336,8 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
   std::optional<VolumeRenderer> renderer;
   std::optional<CameraDesc> baseCamera;
   std::optional<double> exposure;  // The preview's, decided on the first frame.
+  std::optional<double> firstRenderStart;  // Seconds from the job's start to the first frame's rays.
+  const bool showProgress = !options.quiet && writer;
 
   // A failure after the first frame keeps the frames already written (each is complete) and says so.
   try {
@@ -374,29 +351,53 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       // Frame f of a timestep sequence is timestep f - 1 (-1: the input file), of stored steps the
       // input file's step stored->steps[f]; an orbit has one input.
       const auto f = static_cast<std::size_t>(frame);
-      const bool geometryChanged = stored ? frameSource->load(-1, stored->steps[f])
-                                          : frameSource->load(timestepFrames > 1 ? frame - 1 : -1, 0);
+      bool geometryChanged = false;
+      {
+        PhaseProgress progress(showProgress, cachedInput ? "load (prepared cache)" : "load");
+        geometryChanged = stored ? frameSource->load(-1, stored->steps[f])
+                                 : frameSource->load(timestepFrames > 1 ? frame - 1 : -1, 0);
+      }
       const mesh::HexMesh& mesh = frameSource->mesh();
       report.times.load += secondsSince(start);
       report.cells = frameSource->globalCells();
       report.nodes = mesh.nodeCount();
 
       if (geometryChanged) {
+        PhaseProgress progress(showProgress, "face topology + BVH");
         start = Clock::now();
         traversal.reset();
-        if (!mesh.cells.empty()) traversal = accel::makeCellTraversal(mesh, scene.sampling.traversal);
+        FrameSource::StoredFaceTable table = frameSource->takeStoredFaceTable();
+        double storedTopologySeconds = 0.0;
+        if (!mesh.cells.empty() && !table.neighbourCells.empty() &&
+            scene.sampling.traversal == accel::TraversalKind::FaceWalk) {
+          // The cache's table: checked and copied, not matched again.
+          const auto tableStart = Clock::now();
+          accel::FaceTopology topology = accel::FaceTopology::fromStored(
+              mesh.cellCount(), table.neighbourCells, table.neighbourFaces, frameSource->source());
+          table = {};
+          storedTopologySeconds = secondsSince(tableStart);
+          traversal = accel::makeFaceWalkTraversal(mesh, std::move(topology));
+        } else if (!mesh.cells.empty()) {
+          traversal = accel::makeCellTraversal(mesh, scene.sampling.traversal);
+        }
         report.times.bvh += secondsSince(start);
-        if (traversal) report.traversalBuildTimes += traversal->buildTimes();
+        if (traversal) {
+          report.traversalBuildTimes += traversal->buildTimes();
+          report.traversalBuildTimes.faceTopology += storedTopologySeconds;
+        }
         report.accelBytes = traversal ? traversal->memoryBytes() : 0;
         ++report.traversalBuilds;
       }
 
       start = Clock::now();
-      field.emplace(prepareField(mesh, scene, frameSource->source(), frameSource->fieldContext()));
-      RenderParameters parameters = resolveParameters(scene, *field);
-      checkWorkBudget(parameters, *field, scene.image.width, scene.image.height);
-      frameSource->adaptParameters(parameters);
-      if (traversal) renderer.emplace(*field, *traversal, parameters, frameSource->sampleRegion());
+      {
+        PhaseProgress progress(showProgress, scene.model == VisualModel::Scalar ? "pipeline (scalar)" : "pipeline (gradient)");
+        field.emplace(prepareField(mesh, scene, frameSource->source(), frameSource->fieldContext()));
+        RenderParameters parameters = resolveParameters(scene, *field);
+        checkWorkBudget(parameters, *field, scene.image.width, scene.image.height);
+        frameSource->adaptParameters(parameters);
+        if (traversal) renderer.emplace(*field, *traversal, parameters, frameSource->sampleRegion());
+      }
       report.times.pipeline += secondsSince(start);
       if (!baseCamera) {
         const DistributedFieldContext* context = frameSource->fieldContext();
@@ -411,11 +412,12 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
     const CameraDesc cameraDesc = frameCamera(scene, *baseCamera, frame);
     const Camera camera(cameraDesc, scene.image.width, scene.image.height);
     auto start = Clock::now();
+    if (!firstRenderStart) firstRenderStart = secondsSince(jobStart);
     FrameStats stats;
     image::Image img;
     {
-      ProgressLine progress(!options.quiet && writer,
-                            selectedCount > 1 ? "frame " + std::to_string(slot + 1) + "/" + std::to_string(selectedCount) : "render");
+      PhaseProgress progress(showProgress,
+                             selectedCount > 1 ? "render frame " + std::to_string(slot + 1) + "/" + std::to_string(selectedCount) : "render");
       if (renderer) {
         img = renderer->render(camera, stats, [&](double f) { progress.update(f); });
       } else {
@@ -437,6 +439,7 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       const std::string timeText = series   ? roundTripText(series->times[f])
                                    : stored ? roundTripText(stored->times[f])
                                             : std::string();
+      PhaseProgress progress(showProgress, "write");
       if (!exposure) exposure = previewExposure(scene, img);
       writeFrame(img, outputs, slot, scene, cameraDesc, timeText, *exposure);
       report.exrFiles.push_back(outputs.plan.outputPath(outputs.exr[slot]));
@@ -451,6 +454,8 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
                      report.exrFiles.back().string() + ")");
   }
   report.times.total = secondsSince(jobStart);
+  report.inputCache = cachedInput;
+  report.firstRenderStart = firstRenderStart.value_or(0.0);
 
   const auto ranks = static_cast<std::size_t>(report.ranks);
   report.peakResidentBytes.assign(ranks, 0);

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "vrf/accel/face_topology.h"
 #include "vrf/accel/ray.h"
 #include "vrf/mesh/hex_mesh.h"
 
@@ -91,5 +92,9 @@ enum class TraversalKind {
 /// cells or with a face shared by three cells, InternalError if Embree fails.
 std::unique_ptr<CellTraversal> makeCellTraversal(const mesh::HexMesh& mesh,
                                                  TraversalKind kind = TraversalKind::FaceWalk);
+
+/// The face walk of `mesh` over its face table built before (a prepared cache: only the
+/// triangle codes and the boundary BVH are built here). The table must be `mesh`'s.
+std::unique_ptr<CellTraversal> makeFaceWalkTraversal(const mesh::HexMesh& mesh, FaceTopology topology);
 
 }  // namespace vrf::accel

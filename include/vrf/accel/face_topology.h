@@ -16,6 +16,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "vrf/mesh/hex_mesh.h"
@@ -46,6 +48,13 @@ class FaceTopology {
   /// third (in face-index order) on its four nodes.
   explicit FaceTopology(const mesh::HexMesh& mesh, const FaceTopologyOptions& options = {});
 
+  /// The table of a mesh of `cells` cells from its two arrays as neighbourCells() and
+  /// neighbourFaces() gave them (a prepared cache, io/prepared_cache.h): copied, checked (every
+  /// neighbour a cell, every face 0..5, every pairing mutual; else InputError "<source>: face
+  /// table: cell C face F: ..."), the boundary list rebuilt. The same table as building it.
+  static FaceTopology fromStored(std::size_t cells, std::span<const mesh::CellId> neighbourCells,
+                                 std::span<const std::uint8_t> neighbourFaces, const std::string& source);
+
   /// The cell across face `face` of `cell`, or kNoCell on the boundary.
   mesh::CellId neighbour(mesh::CellId cell, unsigned face) const {
     return neighbourCell_[std::size_t{cell} * 6 + face];
@@ -60,8 +69,15 @@ class FaceTopology {
   std::size_t interiorFaceCount() const { return interiorFaces_; }
   /// Bytes held by the table (neighbour cells and faces, boundary list).
   std::size_t memoryBytes() const;
+  /// The whole table, 6 entries per cell in (cell, face) order: what a prepared cache stores.
+  std::span<const mesh::CellId> neighbourCells() const { return {neighbourCell_.get(), faceCount_}; }
+  std::span<const std::uint8_t> neighbourFaces() const { return {neighbourFace_.get(), faceCount_}; }
 
  private:
+  FaceTopology() = default;
+  /// Fills boundary_ from the neighbour table.
+  void collectBoundaryFaces();
+
   std::size_t faceCount_ = 0;
   // Arrays rather than vectors: every entry is written once by the parallel matching, so the
   // serial zero-fill a vector would do first is skipped.

@@ -28,6 +28,9 @@ class FaceWalkTraversal final : public CellTraversal {
  public:
   /// Builds the face-neighbour table and the boundary BVH.
   explicit FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry);
+  /// Takes a face-neighbour table built before (FaceTopology::fromStored) and builds the
+  /// boundary BVH only; topologySeconds() is then 0.
+  FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry, FaceTopology topology);
   ~FaceWalkTraversal() override;
 
   using CellTraversal::intervals;
@@ -58,6 +61,7 @@ class FaceWalkTraversal final : public CellTraversal {
 
  private:
   enum class WalkEnd { Stopped, ReachedEnd, LeftMesh, Lost };
+  void buildBoundaryBvh();
   /// Walks from `cell` (entered by `entryFace` at t) until the sink stops, tEnd, the boundary
   /// or a dead end; leaves t at the last exit.
   WalkEnd walk(const ShearedRay& sheared, mesh::CellId cell, std::uint8_t entryFace, double& t,

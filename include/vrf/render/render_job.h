@@ -46,6 +46,8 @@ struct RenderReport {
   std::size_t accelBytes = 0;  ///< Bytes of the traversal structures (this rank).
   accel::TraversalBuildTimes traversalBuildTimes;  ///< The steps of times.bvh, summed over builds.
   int traversalBuilds = 0;     ///< Times the traversal was built: once unless a timestep's geometry changed.
+  bool inputCache = false;     ///< The input was a prepared cache (vrf prepare).
+  double firstRenderStart = 0.0;  ///< Seconds from the job's start to the first frame's rays (rank 0's).
   int threads = 1;             ///< Threads per rank.
   int ranks = 1;
   std::vector<std::uint64_t> peakResidentBytes;  ///< Per rank.

@@ -1,0 +1,458 @@
+#include "vrf/io/prepared_cache.h"
+
+#include <libdeflate.h>
+#include <sys/stat.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <limits>
+#include <set>
+
+#include "vrf/core/atomic_file.h"
+#include "vrf/core/error.h"
+#include "vrf/core/parallel.h"
+#include "vrf/core/version_config.h"
+#include "vrf/io/mapped_file.h"
+#include "vrf/io/mesh_reader.h"
+
+namespace vrf::io {
+namespace {
+
+/// The fixed part of the header: magic, format version, header length, header CRC, reserved.
+constexpr std::size_t kFixedHeaderBytes = 24;
+/// A header is a few hundred bytes (plus source paths and array names); anything past this is
+/// not a header vrf wrote.
+constexpr std::uint64_t kMaxHeaderBytes = 1u << 20;
+/// Sections start at multiples of this, so that a mapped section is aligned for any element type.
+constexpr std::uint64_t kSectionAlignment = 64;
+/// The most components a stored array may have (vrf stores 1, 3 and 9).
+constexpr std::uint32_t kMaxComponents = 64;
+/// Bytes per parallel checksum (and copy) block.
+constexpr std::size_t kChecksumBlock = std::size_t{8} << 20;
+
+enum class SectionKind : std::uint32_t {
+  Points = 1,          ///< float32, 3 per node.
+  Cells = 2,           ///< uint32, 8 per cell.
+  NeighbourCells = 3,  ///< uint32, 6 per cell.
+  NeighbourFaces = 4,  ///< uint8, 6 per cell.
+  PointArray = 5,      ///< float32, `components` per node.
+};
+
+const char* kindName(SectionKind kind) {
+  switch (kind) {
+    case SectionKind::Points: return "points";
+    case SectionKind::Cells: return "cells";
+    case SectionKind::NeighbourCells: return "neighbour cells";
+    case SectionKind::NeighbourFaces: return "neighbour faces";
+    case SectionKind::PointArray: return "point array";
+  }
+  return "?";
+}
+
+struct Section {
+  SectionKind kind = SectionKind::Points;
+  std::uint32_t components = 0;
+  std::string name;  ///< Array name (point arrays), else empty.
+  std::uint64_t offset = 0, bytes = 0;
+  std::uint32_t crc = 0;
+  const void* data = nullptr;  ///< Writer only: the bytes in memory.
+};
+
+/// CRC-32 (zlib's polynomial) of `size` bytes, in parallel blocks combined in order: the same
+/// value for any thread count. With `copyTo`, the bytes are also copied there block by block.
+std::uint32_t blockCrc(const void* data, std::size_t size, void* copyTo = nullptr) {
+  const std::size_t blocks = (size + kChecksumBlock - 1) / kChecksumBlock;
+  std::vector<std::uint32_t> crcs(blocks);
+  parallelForChunks(blocks, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t b = begin; b < end; ++b) {
+      const std::size_t offset = b * kChecksumBlock;
+      const std::size_t length = std::min(kChecksumBlock, size - offset);
+      const auto* source = static_cast<const unsigned char*>(data) + offset;
+      if (copyTo) std::memcpy(static_cast<unsigned char*>(copyTo) + offset, source, length);
+      crcs[b] = static_cast<std::uint32_t>(libdeflate_crc32(0, source, length));
+    }
+  });
+  uLong crc = crc32(0L, Z_NULL, 0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t length = std::min(kChecksumBlock, size - b * kChecksumBlock);
+    crc = crc32_combine(crc, crcs[b], static_cast<z_off_t>(length));
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
+// --- header encoding: little-endian fixed-width fields, strings as u32 length + bytes --------
+
+class HeaderWriter {
+ public:
+  void u32(std::uint32_t v) { put(v, 4); }
+  void u64(std::uint64_t v) { put(v, 8); }
+  void text(std::string_view s) {
+    u32(static_cast<std::uint32_t>(s.size()));
+    bytes_.append(s);
+  }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  void put(std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) bytes_.push_back(static_cast<char>((v >> (8 * i)) & 0xffu));
+  }
+  std::string bytes_;
+};
+
+class HeaderReader {
+ public:
+  HeaderReader(std::string_view bytes, std::string source) : bytes_(bytes), source_(std::move(source)) {}
+  std::uint64_t u64(const char* what) { return get(8, what); }
+  std::uint32_t u32(const char* what) { return static_cast<std::uint32_t>(get(4, what)); }
+  std::string text(const char* what) {
+    const std::uint32_t length = u32(what);
+    if (length > bytes_.size() - position_) fail(what, "is longer than the header");
+    std::string s(bytes_.substr(position_, length));
+    position_ += length;
+    return s;
+  }
+  std::size_t position() const { return position_; }
+  [[noreturn]] void fail(const std::string& place, const std::string& what) const {
+    throwInputError(source_, "header: " + place, what);
+  }
+
+ private:
+  std::uint64_t get(std::size_t n, const char* what) {
+    if (n > bytes_.size() - position_) fail(what, "the header ends early");
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < n; ++i) v |= std::uint64_t{static_cast<unsigned char>(bytes_[position_ + i])} << (8 * i);
+    position_ += n;
+    return v;
+  }
+  std::string_view bytes_;
+  std::string source_;
+  std::size_t position_ = 0;
+};
+
+std::uint32_t readLe32(std::string_view bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < 4; ++i) v |= std::uint32_t{static_cast<unsigned char>(bytes[at + i])} << (8 * i);
+  return v;
+}
+
+std::uint64_t alignUp(std::uint64_t value) { return (value + kSectionAlignment - 1) / kSectionAlignment * kSectionAlignment; }
+
+/// Element size and element count a section of `kind` must have.
+std::uint64_t elementBytes(SectionKind kind) {
+  return kind == SectionKind::NeighbourFaces ? 1 : 4;
+}
+std::uint64_t expectedElements(SectionKind kind, std::uint32_t components, std::uint64_t nodes, std::uint64_t cells) {
+  switch (kind) {
+    case SectionKind::Points: return nodes * 3;
+    case SectionKind::Cells: return cells * 8;
+    case SectionKind::NeighbourCells:
+    case SectionKind::NeighbourFaces: return cells * 6;
+    case SectionKind::PointArray: return nodes * components;
+  }
+  return 0;
+}
+
+/// The sections of `contents` in file order, with their bytes in memory (offsets not yet set).
+std::vector<Section> sectionsOf(const PreparedCacheContents& contents) {
+  const mesh::HexMesh& mesh = contents.mesh;
+  std::vector<Section> sections;
+  sections.push_back({SectionKind::Points, 3, "", 0, mesh.points.size() * sizeof(Vec3f), 0, mesh.points.data()});
+  sections.push_back({SectionKind::Cells, 8, "", 0, mesh.cells.size() * sizeof(mesh::Hex), 0, mesh.cells.data()});
+  if (!contents.neighbourCells.empty()) {
+    sections.push_back({SectionKind::NeighbourCells, 6, "", 0, contents.neighbourCells.size() * sizeof(mesh::CellId), 0,
+                        contents.neighbourCells.data()});
+    sections.push_back({SectionKind::NeighbourFaces, 6, "", 0, contents.neighbourFaces.size(), 0,
+                        contents.neighbourFaces.data()});
+  }
+  for (const mesh::DataArray& array : mesh.pointData.arrays())
+    sections.push_back({SectionKind::PointArray, static_cast<std::uint32_t>(array.components), array.name, 0,
+                        array.values.size() * sizeof(float), 0, array.values.data()});
+  return sections;
+}
+
+std::string encodeHeader(const PreparedCacheHeader& header, const std::vector<Section>& sections) {
+  HeaderWriter body;
+  body.text(header.vrfVersion);
+  body.u32(static_cast<std::uint32_t>(header.sources.size()));
+  for (const SourceFileStamp& stamp : header.sources) {
+    body.text(stamp.path);
+    body.u64(stamp.size);
+    body.u64(static_cast<std::uint64_t>(stamp.mtimeNs));
+  }
+  body.text(header.velocityArray);
+  body.text(header.gradientArray);
+  body.u64(header.nodes);
+  body.u64(header.cells);
+  body.u32(static_cast<std::uint32_t>(sections.size()));
+  for (const Section& s : sections) {
+    body.u32(static_cast<std::uint32_t>(s.kind));
+    body.u32(s.components);
+    body.text(s.name);
+    body.u64(s.offset);
+    body.u64(s.bytes);
+    body.u32(s.crc);
+    body.u32(0);
+  }
+  HeaderWriter fixed;
+  fixed.bytes().append(kPreparedCacheMagic);
+  fixed.u32(kPreparedCacheFormatVersion);
+  fixed.u32(static_cast<std::uint32_t>(kFixedHeaderBytes + body.bytes().size()));
+  fixed.u32(static_cast<std::uint32_t>(libdeflate_crc32(0, body.bytes().data(), body.bytes().size())));
+  fixed.u32(0);
+  return fixed.bytes() + body.bytes();
+}
+
+struct ParsedHeader {
+  PreparedCacheHeader header;
+  std::uint64_t headerBytes = 0;
+  std::vector<Section> sections;
+};
+
+ParsedHeader parseHeader(std::string_view bytes, std::uint64_t fileSize, const std::string& source) {
+  if (bytes.size() > fileSize) bytes = bytes.substr(0, fileSize);
+  const std::size_t magicBytes = std::min(bytes.size(), kPreparedCacheMagic.size());
+  if (bytes.substr(0, magicBytes) != kPreparedCacheMagic.substr(0, magicBytes))
+    throwInputError(source, "header", "not a vrf prepared-data cache (no VRFCACHE magic)");
+  if (bytes.size() < kFixedHeaderBytes)
+    throwInputError(source, "header", "truncated: " + std::to_string(fileSize) + " bytes, not even the header");
+  const std::uint32_t version = readLe32(bytes, 8);
+  if (version != kPreparedCacheFormatVersion)
+    throwInputError(source, "header", "cache format version " + std::to_string(version) + "; this vrf reads version " +
+                                          std::to_string(kPreparedCacheFormatVersion) + " (run vrf prepare again)");
+  const std::uint64_t headerBytes = readLe32(bytes, 12);
+  if (headerBytes < kFixedHeaderBytes || headerBytes > kMaxHeaderBytes)
+    throwInputError(source, "header", "declares an impossible header length of " + std::to_string(headerBytes) + " bytes");
+  if (headerBytes > bytes.size())
+    throwInputError(source, "header", "truncated: the header needs " + std::to_string(headerBytes) + " bytes, the file has " +
+                                          std::to_string(fileSize));
+  const std::string_view body = bytes.substr(kFixedHeaderBytes, headerBytes - kFixedHeaderBytes);
+  if (static_cast<std::uint32_t>(libdeflate_crc32(0, body.data(), body.size())) != readLe32(bytes, 16))
+    throwInputError(source, "header", "checksum mismatch (the cache is corrupt)");
+
+  if (readLe32(bytes, 20) != 0) throwInputError(source, "header", "reserved bytes are not zero (the cache is corrupt)");
+
+  ParsedHeader parsed;
+  parsed.headerBytes = headerBytes;
+  PreparedCacheHeader& h = parsed.header;
+  HeaderReader in(body, source);
+  h.vrfVersion = in.text("vrf version");
+  const std::uint32_t sourceCount = in.u32("source count");
+  if (sourceCount > body.size()) in.fail("sources", "declares " + std::to_string(sourceCount) + " source files");
+  for (std::uint32_t i = 0; i < sourceCount; ++i) {
+    SourceFileStamp stamp;
+    stamp.path = in.text("source path");
+    stamp.size = in.u64("source size");
+    stamp.mtimeNs = static_cast<std::int64_t>(in.u64("source time"));
+    h.sources.push_back(std::move(stamp));
+  }
+  h.velocityArray = in.text("velocity array");
+  h.gradientArray = in.text("gradient array");
+  h.nodes = in.u64("node count");
+  h.cells = in.u64("cell count");
+  if (h.nodes > mesh::kMaxNodes) in.fail("node count", std::to_string(h.nodes) + " nodes, more than a mesh may hold");
+  if (h.cells > mesh::kMaxCells) in.fail("cell count", std::to_string(h.cells) + " cells, more than a mesh may hold");
+  const std::uint32_t sectionCount = in.u32("section count");
+  if (sectionCount > body.size()) in.fail("sections", "declares " + std::to_string(sectionCount) + " sections");
+  std::array<int, 6> seen{};
+  std::set<std::string> names;
+  std::uint64_t end = alignUp(headerBytes);
+  for (std::uint32_t i = 0; i < sectionCount; ++i) {
+    Section s;
+    const std::uint32_t kind = in.u32("section kind");
+    if (kind < 1 || kind > 5) in.fail("section " + std::to_string(i), "unknown section kind " + std::to_string(kind));
+    s.kind = static_cast<SectionKind>(kind);
+    s.components = in.u32("section components");
+    s.name = in.text("section name");
+    s.offset = in.u64("section offset");
+    s.bytes = in.u64("section bytes");
+    s.crc = in.u32("section checksum");
+    (void)in.u32("section reserved");
+    const std::string place = std::string("section ") + std::to_string(i) + " (" + kindName(s.kind) +
+                              (s.name.empty() ? "" : " '" + s.name + "'") + ")";
+    ++seen[kind];
+    if (s.kind == SectionKind::PointArray) {
+      if (s.components < 1 || s.components > kMaxComponents)
+        in.fail(place, std::to_string(s.components) + " components (1 to " + std::to_string(kMaxComponents) + " allowed)");
+      if (s.name.empty()) in.fail(place, "a point array without a name");
+      if (!names.insert(s.name).second) in.fail(place, "a second array of that name");
+      h.pointArrays.push_back(s.name);
+    } else if (seen[kind] > 1) {
+      in.fail(place, "appears twice");
+    }
+    const std::uint64_t expected = expectedElements(s.kind, s.components, h.nodes, h.cells) * elementBytes(s.kind);
+    if (s.bytes != expected)
+      in.fail(place, std::to_string(s.bytes) + " bytes, but " + std::to_string(h.nodes) + " nodes and " +
+                         std::to_string(h.cells) + " cells need " + std::to_string(expected));
+    if (s.offset % kSectionAlignment != 0 || s.offset < end)
+      in.fail(place, "offset " + std::to_string(s.offset) + " is not the next 64-byte boundary after the previous data");
+    if (s.offset > fileSize || s.bytes > fileSize - s.offset)
+      throwInputError(source, place, "truncated: the section ends at byte " + std::to_string(s.offset + s.bytes) +
+                                         ", the file has " + std::to_string(fileSize));
+    end = s.offset + s.bytes;
+    parsed.sections.push_back(std::move(s));
+  }
+  if (in.position() != body.size()) in.fail("end", "bytes after the last section entry");
+  if (seen[1] != 1 || seen[2] != 1) in.fail("sections", "the points or the cells are missing");
+  if (seen[3] != seen[4]) in.fail("sections", "the face table has only one of its two sections");
+  h.hasFaceTopology = seen[3] == 1;
+  if (end != fileSize)
+    throwInputError(source, "end", std::to_string(fileSize - std::min(end, fileSize)) + " bytes after the last section");
+  const auto arrayComponents = [&](const std::string& name) -> std::uint32_t {
+    for (const Section& s : parsed.sections)
+      if (s.kind == SectionKind::PointArray && s.name == name) return s.components;
+    return 0;
+  };
+  if (!h.velocityArray.empty() && arrayComponents(h.velocityArray) != 3)
+    in.fail("velocity array", "'" + h.velocityArray + "' is not a stored 3-component array");
+  if (const std::uint32_t c = arrayComponents(std::string(kCachedGradientName)); c != 0 && c != 9)
+    in.fail("gradient", "the stored gradient has " + std::to_string(c) + " components, not 9");
+  return parsed;
+}
+
+template <class T>
+void copySection(std::string_view bytes, const Section& s, std::vector<T>& out, const std::string& source) {
+  out.resize(s.bytes / sizeof(T));
+  const std::uint32_t crc = blockCrc(bytes.data() + s.offset, s.bytes, static_cast<void*>(out.data()));
+  if (crc != s.crc)
+    throwInputError(source, std::string(kindName(s.kind)) + (s.name.empty() ? "" : " '" + s.name + "'"),
+                    "checksum mismatch (the cache is corrupt)");
+}
+
+std::int64_t mtimeNanoseconds(const struct stat& status) {
+  return static_cast<std::int64_t>(status.st_mtim.tv_sec) * 1000000000 + status.st_mtim.tv_nsec;
+}
+
+}  // namespace
+
+bool isPreparedCachePath(const std::filesystem::path& path) { return lowerExtension(path) == ".vrfcache"; }
+
+SourceFileStamp stampSourceFile(const std::filesystem::path& path) {
+  struct stat status {};
+  if (::stat(path.c_str(), &status) != 0)
+    throwInputError(path.string(), "", std::string("cannot open: ") + std::strerror(errno));
+  std::error_code error;
+  std::filesystem::path absolute = std::filesystem::absolute(path, error);
+  return {(error ? path : absolute.lexically_normal()).string(), static_cast<std::uint64_t>(status.st_size),
+          mtimeNanoseconds(status)};
+}
+
+void writePreparedCache(const PreparedCacheContents& contents, AtomicOutputFile& out) {
+  PreparedCacheHeader header = contents.header;
+  header.nodes = contents.mesh.nodeCount();
+  header.cells = contents.mesh.cellCount();
+  header.hasFaceTopology = !contents.neighbourCells.empty();
+  header.pointArrays.clear();
+  for (const mesh::DataArray& array : contents.mesh.pointData.arrays()) header.pointArrays.push_back(array.name);
+  if (header.hasFaceTopology && (contents.neighbourCells.size() != header.cells * 6 ||
+                                 contents.neighbourFaces.size() != header.cells * 6))
+    throw InternalError("writePreparedCache: the face table does not match the cells");
+  std::vector<Section> sections = sectionsOf(contents);
+  for (Section& s : sections) s.crc = blockCrc(s.data, s.bytes);
+  // The header's length does not depend on the offsets (fixed-width fields): encode once to
+  // learn it, then place the sections after it.
+  std::uint64_t offset = alignUp(encodeHeader(header, sections).size());
+  for (Section& s : sections) {
+    s.offset = offset;
+    offset = alignUp(offset + s.bytes);
+  }
+  const std::string head = encodeHeader(header, sections);
+  out.write(head);
+  std::uint64_t written = head.size();
+  static constexpr std::array<char, kSectionAlignment> kZeros{};
+  for (const Section& s : sections) {
+    out.write(std::string_view(kZeros.data(), s.offset - written));
+    out.write(std::span<const std::byte>(static_cast<const std::byte*>(s.data), s.bytes));
+    written = s.offset + s.bytes;
+  }
+}
+
+PreparedCacheHeader parsePreparedCacheHeader(std::string_view bytes, std::uint64_t fileSize, const std::string& source) {
+  return parseHeader(bytes, fileSize, source).header;
+}
+
+void checkPreparedCacheFresh(const PreparedCacheHeader& header, const std::string& source) {
+  if (header.vrfVersion != VRF_VERSION_STRING)
+    throwInputError(source, "header", "stale: written by vrf " + header.vrfVersion + ", this is vrf " VRF_VERSION_STRING +
+                                          " (run vrf prepare again)");
+  for (const SourceFileStamp& stamp : header.sources) {
+    struct stat status {};
+    if (::stat(stamp.path.c_str(), &status) != 0)
+      throwInputError(source, "source", "the cache's source " + stamp.path + " is gone (" + std::strerror(errno) +
+                                            "); a cache is used only while its source is unchanged");
+    if (static_cast<std::uint64_t>(status.st_size) != stamp.size || mtimeNanoseconds(status) != stamp.mtimeNs)
+      throwInputError(source, "source", "stale: " + stamp.path + " changed since the cache was prepared (size " +
+                                            std::to_string(stamp.size) + " -> " + std::to_string(status.st_size) +
+                                            " bytes, or its modification time); run vrf prepare again");
+  }
+}
+
+PreparedCacheContents decodePreparedCache(std::string_view bytes, const std::string& source,
+                                          std::uint64_t memoryBudgetBytes) {
+  const ParsedHeader parsed = parseHeader(bytes, bytes.size(), source);
+  MemoryEstimate memory(memoryBudgetBytes, source);
+  for (const Section& s : parsed.sections) memory.add(s.bytes, kindName(s.kind), "the section");
+
+  // The padding before each section is zero as written: a flipped bit there is corruption too.
+  std::uint64_t previousEnd = parsed.headerBytes;
+  for (const Section& s : parsed.sections) {
+    const std::string_view padding = bytes.substr(previousEnd, s.offset - previousEnd);
+    if (padding.find_first_not_of('\0') != std::string_view::npos)
+      throwInputError(source, kindName(s.kind), "the padding before the section is not zero (the cache is corrupt)");
+    previousEnd = s.offset + s.bytes;
+  }
+
+  PreparedCacheContents contents;
+  contents.header = parsed.header;
+  mesh::HexMesh& mesh = contents.mesh;
+  for (const Section& s : parsed.sections) {
+    switch (s.kind) {
+      case SectionKind::Points: copySection(bytes, s, mesh.points, source); break;
+      case SectionKind::Cells: copySection(bytes, s, mesh.cells, source); break;
+      case SectionKind::NeighbourCells: copySection(bytes, s, contents.neighbourCells, source); break;
+      case SectionKind::NeighbourFaces: copySection(bytes, s, contents.neighbourFaces, source); break;
+      case SectionKind::PointArray: {
+        mesh::DataArray array;
+        array.name = s.name;
+        array.components = static_cast<int>(s.components);
+        copySection(bytes, s, array.values, source);
+        mesh.pointData.add(std::move(array));
+        break;
+      }
+    }
+  }
+  // Node ids index the points: one out of range would read outside them.
+  const auto nodes = static_cast<mesh::NodeId>(mesh.points.size());
+  std::atomic<std::size_t> firstBad{mesh.cells.size()};
+  parallelForChunks(mesh.cells.size(), std::size_t{1} << 16, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c)
+      for (const mesh::NodeId n : mesh.cells[c])
+        if (n >= nodes) {
+          std::size_t expected = firstBad.load();
+          while (c < expected && !firstBad.compare_exchange_weak(expected, c)) {
+          }
+          return;
+        }
+  });
+  if (firstBad.load() < mesh.cells.size())
+    throwInputError(source, "cells", "cell " + std::to_string(firstBad.load()) + " names a node past the " +
+                                         std::to_string(nodes) + " nodes");
+  return contents;
+}
+
+PreparedCacheContents readPreparedCache(const std::filesystem::path& path, const ReadLimits& limits) {
+  const MappedFile file(path);
+  const PreparedCacheHeader header = parsePreparedCacheHeader(file.bytes(), file.bytes().size(), path.string());
+  checkPreparedCacheFresh(header, path.string());
+  return decodePreparedCache(file.bytes(), path.string(), limits.memoryBudgetBytes);
+}
+
+PreparedCacheHeader readPreparedCacheHeader(const std::filesystem::path& path) {
+  const MappedFile file(path);
+  return parsePreparedCacheHeader(file.bytes(), file.bytes().size(), path.string());
+}
+
+}  // namespace vrf::io
