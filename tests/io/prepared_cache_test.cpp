@@ -102,7 +102,9 @@ TEST_F(PreparedCacheFile, ReadsBackWhatWasWritten) {
   for (mesh::CellId c = 0; c < 4; ++c)
     for (unsigned f = 0; f < 6; ++f) {
       EXPECT_EQ(stored.neighbour(c, f), built.neighbour(c, f));
-      if (built.neighbour(c, f) != accel::kNoCell) EXPECT_EQ(stored.neighbourFace(c, f), built.neighbourFace(c, f));
+      if (built.neighbour(c, f) != accel::kNoCell) {
+        EXPECT_EQ(stored.neighbourFace(c, f), built.neighbourFace(c, f));
+      }
     }
 }
 
