@@ -73,4 +73,8 @@ void MappedFile::release(std::string_view range) const {
   if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
 }
 
+void MappedFile::prefetch() const {
+  if (data_ != nullptr) madvise(const_cast<char*>(data_), size_, MADV_WILLNEED);
+}
+
 }  // namespace vrf::io

@@ -391,7 +391,7 @@ void checkPreparedCacheFresh(const PreparedCacheHeader& header, const std::strin
 }
 
 PreparedCacheContents decodePreparedCache(std::string_view bytes, const std::string& source,
-                                          std::uint64_t memoryBudgetBytes) {
+                                          std::uint64_t memoryBudgetBytes, const MappedFile* mapping) {
   const ParsedHeader parsed = parseHeader(bytes, bytes.size(), source);
   MemoryEstimate memory(memoryBudgetBytes, source);
   for (const Section& s : parsed.sections) memory.add(s.bytes, kindName(s.kind), "the section");
@@ -423,6 +423,8 @@ PreparedCacheContents decodePreparedCache(std::string_view bytes, const std::str
         break;
       }
     }
+    // Copied: the mapped pages go back, so the load holds the copies plus one section's pages.
+    if (mapping) mapping->release(bytes.substr(s.offset, s.bytes));
   }
   // Node ids index the points: one out of range would read outside them.
   const auto nodes = static_cast<mesh::NodeId>(mesh.points.size());
@@ -447,7 +449,8 @@ PreparedCacheContents readPreparedCache(const std::filesystem::path& path, const
   const MappedFile file(path);
   const PreparedCacheHeader header = parsePreparedCacheHeader(file.bytes(), file.bytes().size(), path.string());
   checkPreparedCacheFresh(header, path.string());
-  return decodePreparedCache(file.bytes(), path.string(), limits.memoryBudgetBytes);
+  file.prefetch();
+  return decodePreparedCache(file.bytes(), path.string(), limits.memoryBudgetBytes, &file);
 }
 
 PreparedCacheHeader readPreparedCacheHeader(const std::filesystem::path& path) {

@@ -25,6 +25,10 @@ class MappedFile {
   /// its resident memory; they stay in the page cache and read back unchanged if used again.
   void release(std::string_view range) const;
 
+  /// Asks the kernel to read the whole file ahead now (MADV_WILLNEED), for a reader that will
+  /// touch every byte soon: the disk reads then overlap the work on the bytes already in.
+  void prefetch() const;
+
  private:
   const char* data_ = nullptr;
   std::size_t size_ = 0;

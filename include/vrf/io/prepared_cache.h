@@ -28,6 +28,8 @@ class AtomicOutputFile;
 
 namespace vrf::io {
 
+class MappedFile;
+
 /// The file's first eight bytes.
 inline constexpr std::string_view kPreparedCacheMagic = "VRFCACHE";
 /// The layout this vrf writes and reads; a cache of another version is refused (prepare again).
@@ -86,9 +88,10 @@ void checkPreparedCacheFresh(const PreparedCacheHeader& header, const std::strin
 
 /// Decodes the whole cache `bytes` (its header checked as by parsePreparedCacheHeader, freshness
 /// not): each section's CRC-32 checked while it is copied out, every cell's node ids checked
-/// against the node count, the memory budget checked before anything is allocated.
+/// against the node count, the memory budget checked before anything is allocated. With
+/// `mapping` (the MappedFile `bytes` views), each section's pages are handed back once copied.
 PreparedCacheContents decodePreparedCache(std::string_view bytes, const std::string& source,
-                                          std::uint64_t memoryBudgetBytes);
+                                          std::uint64_t memoryBudgetBytes, const MappedFile* mapping = nullptr);
 
 /// Maps `path`, parses the header, checks freshness, decodes: the render's way in.
 PreparedCacheContents readPreparedCache(const std::filesystem::path& path, const ReadLimits& limits = defaultReadLimits());
