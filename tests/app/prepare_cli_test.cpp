@@ -82,6 +82,20 @@ TEST_F(PrepareCli, TheCachedRenderIsBitwiseTheSourceRenderForEveryModel) {
   expectSamePixels(dir_ / "direct-all.exr", dir_ / "cached-all.exr");
 }
 
+TEST_F(PrepareCli, ASceneWhoseInputFileNamesTheCacheUsesIt) {
+  fs::create_directory(dir_ / "scenes");
+  // Relative to the scene file's directory, as any input.file.
+  std::ofstream(dir_ / "scenes" / "cached.json")
+      << R"({"input": {"file": "../annulus.vrfcache"}, "model": "eigen",
+             "image": {"width": 24, "height": 20, "png": false}})";
+  const auto cached = runVrf({"render", (dir_ / "scenes" / "cached.json").string(), "-o",
+                              (dir_ / "scene-cached.exr").string(), "--threads", "2", "--quiet"});
+  ASSERT_EQ(cached.exitCode, 0) << cached.err;
+  const auto direct = render(source_, "scene-direct", {"--set", "model=eigen"});
+  ASSERT_EQ(direct.exitCode, 0) << direct.err;
+  expectSamePixels(dir_ / "scene-direct.exr", dir_ / "scene-cached.exr");
+}
+
 TEST_F(PrepareCli, ATouchedSourceMakesTheCacheStale) {
   fs::last_write_time(source_, fs::last_write_time(source_) + std::chrono::seconds(5));
   const auto result = render(cache_, "stale");
