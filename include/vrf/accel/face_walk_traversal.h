@@ -30,6 +30,10 @@ class FaceWalkTraversal final : public CellTraversal {
   /// Builds the face-neighbour table and the boundary BVH; `kernel` picks the exit test's
   /// implementation (cell_exit_test.h; all give the same intervals).
   explicit FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry, ExitKernel kernel = ExitKernel::Auto);
+  /// Takes a face-neighbour table built before (FaceTopology::fromStored) and builds the
+  /// boundary BVH only; topologySeconds() is then 0.
+  FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry, FaceTopology topology,
+                    ExitKernel kernel = ExitKernel::Auto);
   ~FaceWalkTraversal() override;
 
   using CellTraversal::intervals;
@@ -62,6 +66,7 @@ class FaceWalkTraversal final : public CellTraversal {
 
  private:
   enum class WalkEnd { Stopped, ReachedEnd, LeftMesh, Lost };
+  void buildBoundaryBvh();
   /// Walks from `cell` (entered by `entryFace` at t) until the sink stops, tEnd, the boundary
   /// or a dead end; leaves t at the last exit.
   WalkEnd walk(const ExitRay& ray, mesh::CellId cell, std::uint8_t entryFace, double& t,
