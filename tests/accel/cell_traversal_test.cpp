@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "support/collect_intervals.h"
 #include "vrf/accel/all_hits_traversal.h"
 #include "vrf/accel/cell_traversal.h"
 #include "vrf/accel/face_walk_traversal.h"
@@ -381,15 +382,8 @@ class RayFactory {
   double radius_ = 1.0;
 };
 
-std::vector<CellInterval> collect(const CellTraversal& traversal, const Ray& ray,
-                                  TraversalStats& stats) {
-  std::vector<CellInterval> out;
-  auto sink = makeSink([&](const CellInterval& i) {
-    out.push_back(i);
-    return true;
-  });
-  traversal.intervals(ray, sink, stats);
-  return out;
+std::vector<CellInterval> collect(const CellTraversal& traversal, const Ray& ray, TraversalStats& stats) {
+  return test::collectIntervals(traversal, ray, stats);
 }
 
 double totalLength(const std::vector<CellInterval>& intervals) {

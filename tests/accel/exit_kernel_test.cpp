@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "support/collect_intervals.h"
 #include "vrf/accel/box_bvh.h"
 #include "vrf/accel/cell_exit_test.h"
 #include "vrf/accel/face_walk_traversal.h"
@@ -279,13 +280,7 @@ TEST(ExitKernel, CertainSignsAreTheDoublePathSignsAndTheKernelsAgree) {
 }
 
 std::vector<CellInterval> collect(const CellTraversal& traversal, const Ray& ray, TraversalStats& stats) {
-  std::vector<CellInterval> out;
-  auto sink = makeSink([&](const CellInterval& i) {
-    out.push_back(i);
-    return true;
-  });
-  traversal.intervals(ray, sink, stats);
-  return out;
+  return test::collectIntervals(traversal, ray, stats);
 }
 
 TEST(ExitKernel, FaceWalkIntervalsAreBitwiseTheSameForEveryKernel) {
