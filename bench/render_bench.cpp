@@ -2,6 +2,10 @@
 // 1024x1024, tensor method, orthographic side view), for both traversals. Reports per frame:
 // ms, ray–cell intervals/s per core, samples/s per core, BVH/topology build time, and bytes per
 // cell (mesh + prepared fields + traversal). Repeats each measurement and prints min and median.
+// Peak memory is reported twice: for the whole process (the generator's and the gradient's
+// temporaries included) and while rendering (the peak restarted once the prepared field is
+// ready, so it counts what a frame holds: mesh, fields, traversal, image and the build's
+// transients), each also in bytes per cell.
 //
 //   build/release/bench/render_bench [--cells-r 32] [--cells-theta 512] [--cells-z 64]
 //                                    [--size 1024] [--reps 3] [--threads N] [--model tensor|eigen]
@@ -89,6 +93,7 @@ int main(int argc, char** argv) {
   parameters.step *= stepFactor;
   const vrf::render::Camera camera(vrf::render::resolveCamera(scene, field.bounds, vrf::render::meshFramingPoints(mesh.points, field.bounds, nullptr)), size, size);
   const std::size_t fieldBytes = mesh.memoryBytes() + field.gradient.values.capacity() * sizeof(float);
+  const std::uint64_t setupPeak = vrf::peakResidentBytes();
 
   std::printf("scene: wavy-vortex %dx%dx%d = %zu cells, %zu nodes, %dx%d pixels, model %s, %d thread(s)\n", nr,
               ntheta, nz, mesh.cellCount(), mesh.nodeCount(), size, size, model.c_str(), cores);
@@ -97,6 +102,8 @@ int main(int argc, char** argv) {
   for (const auto kind : {vrf::accel::TraversalKind::FaceWalk, vrf::accel::TraversalKind::AllHits}) {
     const bool faceWalk = kind == vrf::accel::TraversalKind::FaceWalk;
     if (traversalChoice != "both" && faceWalk != (traversalChoice == "face-walk")) continue;
+    const bool restarted = vrf::restartPeakResident();
+    const std::uint64_t heldBefore = vrf::residentBytes();
     start = Clock::now();
     const auto traversal = vrf::accel::makeCellTraversal(mesh, kind);
     const double build = seconds(start);
@@ -122,8 +129,17 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(last.traversal.intervals),
                 static_cast<unsigned long long>(last.samples),
                 static_cast<unsigned long long>(last.traversal.fallbacks));
+    if (restarted) {
+      const double cells = double(mesh.cellCount());
+      const std::uint64_t renderPeak = vrf::peakResidentBytes();
+      std::printf("%-10s peak RSS while rendering %.1f MB (%.1f B/cell; held before the build %.1f MB, %.1f B/cell)\n",
+                  traversal->name(), double(renderPeak) / 1e6, double(renderPeak) / cells,
+                  double(heldBefore) / 1e6, double(heldBefore) / cells);
+    }
   }
-  std::printf("peak RSS %.1f MB (%.1f B/cell)\n", double(vrf::peakResidentBytes()) / 1e6,
-              double(vrf::peakResidentBytes()) / double(mesh.cellCount()));
+  std::printf("peak RSS of the whole run %.1f MB (%.1f B/cell; generation and pipeline %.1f MB)\n",
+              double(std::max(setupPeak, vrf::peakResidentBytes())) / 1e6,
+              double(std::max(setupPeak, vrf::peakResidentBytes())) / double(mesh.cellCount()),
+              double(setupPeak) / 1e6);
   return 0;
 }

@@ -39,6 +39,9 @@ vrf_add_module(gen DEPS vrf::io)
 vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG TIFF::TIFF)
 vrf_add_module(field DEPS vrf::mesh)
 vrf_add_module(orientation DEPS vrf::field PRIVATE_DEPS GSL::gsl)
+# The per-sample eigen state is short scalar code on 3x3 matrices: at baseline x86-64 (SSE2) the
+# straight-line vectorizer turns it into more shuffles than arithmetic (callgrind: +40 % there).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/orientation/eigen_sample.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-slp-vectorize")
 vrf_add_module(accel DEPS vrf::mesh PRIVATE_DEPS embree)
 # The watertight edge functions rely on exact, uncontracted arithmetic (no FMA contraction).
 target_compile_options(vrf_accel PRIVATE -ffp-contract=off)

@@ -24,6 +24,7 @@
 #include "vrf/mesh/data_array.h"
 #include "vrf/mesh/hex_mesh.h"
 #include "vrf/orientation/eigen_method.h"
+#include "vrf/orientation/eigen_sample.h"
 #include "vrf/orientation/orientation_state.h"
 #include "vrf/orientation/tensor_method.h"
 
@@ -45,10 +46,12 @@ struct OrientationConfig {
   EigenParams eigen;
 };
 
-/// State at a point with gradient `j` and velocity `u` (u is used by the tensor method only).
+/// State at a point with gradient `j` and velocity `u` (u is used by the tensor method only). The
+/// closed-form eigen state is eigenSampleState(), the analysis reduced to what a state needs.
 inline OrientationState pointState(const OrientationConfig& c, const Mat3d& j, const Vec3d& u) {
   if (c.method == Method::Tensor) return tensorState(j, u, c.tensor);
-  return eigenState(c.solver == EigenSolver::Gsl ? analyzeGsl(j) : analyzeClosedForm(j), c.eigen);
+  if (c.solver == EigenSolver::Gsl) return eigenState(analyzeGsl(j), c.eigen);
+  return eigenSampleState(j, c.eigen);
 }
 
 /// Data scales the default parameters are relative to.
