@@ -165,13 +165,11 @@ int CellExitTest::exits(mesh::CellId cell, const ExitRay& ray, FaceHit* hits) co
   for (; exits != 0; exits &= exits - 1) {
     const auto candidate = static_cast<unsigned>(std::countr_zero(exits));
     const unsigned face = candidate / 4u;
-    // Which of the face's two key-ordered triangles (CellGeometry::triangle) this one is. Both
-    // start at the face's lowest-ranked node, q_d or q_d+2 on diagonal d; triangle 0 runs on from
-    // it in the outward order: candidate 0 if it is q_d, candidate 1 if it is q_d+2.
-    const unsigned diagonal = (candidate >> 1) & 1u;
-    const unsigned lowest = geometry.triangle(cell, face, 0).a;
-    const unsigned which = (candidate & 1u) ^ static_cast<unsigned>(lowest != exit_kernel::kFaces[face][diagonal]);
-    const SortedTriangle tri = geometry.triangle(cell, face, which);
+    // The candidate in key order, and which of the face's two triangles (CellGeometry::triangle)
+    // it is: candidate 4 f + 2 d + h is half h of face f on diagonal d (exit_kernel.h), and the
+    // cell's diagonal is d.
+    unsigned which = 0;
+    const SortedTriangle tri = geometry.diagonalTriangle(cell, face, candidate & 1u, which);
     const ShearedVertex a = shearVertex(sheared, geometry.point(nodes[tri.a]));
     const ShearedVertex b = shearVertex(sheared, geometry.point(nodes[tri.b]));
     const ShearedVertex c = shearVertex(sheared, geometry.point(nodes[tri.c]));

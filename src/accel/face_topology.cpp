@@ -11,6 +11,7 @@
 
 #include "vrf/accel/hex_intersect.h"
 #include "vrf/core/error.h"
+#include "vrf/core/huge_pages.h"
 #include "vrf/core/parallel.h"
 
 namespace vrf::accel {
@@ -130,6 +131,7 @@ class FaceMatcher {
       }
     }
     binned_ = std::make_unique_for_overwrite<Entry[]>(binStart_.back());
+    adviseHugePages(binned_.get(), binStart_.back() * sizeof(Entry));
     parallelForChunks(cells, cellChunk_, [&](std::size_t begin, std::size_t end) {
       std::size_t* row = &slots[begin / cellChunk_ * bins_];
       for (std::size_t c = begin; c < end; ++c) {
@@ -291,15 +293,20 @@ class FaceMatcher {
 FaceTopology::FaceTopology(const mesh::HexMesh& mesh, const FaceTopologyOptions& options) {
   const std::size_t cells = mesh.cells.size();
   faceCount_ = cells * 6;
-  neighbourCell_ = std::make_unique_for_overwrite<mesh::CellId[]>(faceCount_);
-  neighbourFace_ = std::make_unique_for_overwrite<std::uint8_t[]>(faceCount_);
+  builtCells_ = std::make_unique_for_overwrite<mesh::CellId[]>(faceCount_);
+  builtFaces_ = std::make_unique_for_overwrite<std::uint8_t[]>(faceCount_);
+  // 30 bytes per cell written once: fault them in as huge pages (core/huge_pages.h).
+  adviseHugePages(builtCells_.get(), faceCount_ * sizeof(mesh::CellId));
+  adviseHugePages(builtFaces_.get(), faceCount_);
+  neighbourCell_ = builtCells_.get();
+  neighbourFace_ = builtFaces_.get();
 
   // Every face is in exactly one node's run, so matching writes every entry of both arrays.
   MatchTotals totals;
   if (cells < (std::size_t{1} << 26) && !options.wideEntries) {
-    FaceMatcher<std::uint32_t>(mesh, neighbourCell_.get(), neighbourFace_.get()).run(totals);
+    FaceMatcher<std::uint32_t>(mesh, builtCells_.get(), builtFaces_.get()).run(totals);
   } else {
-    FaceMatcher<std::uint64_t>(mesh, neighbourCell_.get(), neighbourFace_.get()).run(totals);
+    FaceMatcher<std::uint64_t>(mesh, builtCells_.get(), builtFaces_.get()).run(totals);
   }
   if (totals.firstOverShared.load() != std::numeric_limits<std::uint64_t>::max()) {
     const std::uint64_t f = totals.firstOverShared.load();
@@ -310,26 +317,62 @@ FaceTopology::FaceTopology(const mesh::HexMesh& mesh, const FaceTopologyOptions&
   collectBoundaryFaces();
 }
 
+namespace {
+
+void checkStoredSizes(std::size_t cells, std::size_t neighbourCells, std::size_t neighbourFaces,
+                      const std::string& source) {
+  if (neighbourCells != cells * 6 || neighbourFaces != cells * 6)
+    throwInputError(source, "face table", "has " + std::to_string(neighbourCells) + " and " +
+                                          std::to_string(neighbourFaces) + " entries for " +
+                                          std::to_string(cells) + " cells (6 per cell)");
+}
+
+}  // namespace
+
 FaceTopology FaceTopology::fromStored(std::size_t cells, std::span<const mesh::CellId> neighbourCells,
                                       std::span<const std::uint8_t> neighbourFaces, const std::string& source) {
-  if (neighbourCells.size() != cells * 6 || neighbourFaces.size() != cells * 6)
-    throwInputError(source, "face table", "has " + std::to_string(neighbourCells.size()) + " and " +
-                                          std::to_string(neighbourFaces.size()) + " entries for " +
-                                          std::to_string(cells) + " cells (6 per cell)");
+  checkStoredSizes(cells, neighbourCells.size(), neighbourFaces.size(), source);
   FaceTopology topology;
   topology.faceCount_ = cells * 6;
-  topology.neighbourCell_ = std::make_unique_for_overwrite<mesh::CellId[]>(topology.faceCount_);
-  topology.neighbourFace_ = std::make_unique_for_overwrite<std::uint8_t[]>(topology.faceCount_);
+  topology.builtCells_ = std::make_unique_for_overwrite<mesh::CellId[]>(topology.faceCount_);
+  topology.builtFaces_ = std::make_unique_for_overwrite<std::uint8_t[]>(topology.faceCount_);
+  adviseHugePages(topology.builtCells_.get(), topology.faceCount_ * sizeof(mesh::CellId));
+  adviseHugePages(topology.builtFaces_.get(), topology.faceCount_);
+  parallelForChunks(topology.faceCount_, std::size_t{1} << 18, [&](std::size_t begin, std::size_t end) {
+    std::copy(neighbourCells.begin() + static_cast<std::ptrdiff_t>(begin),
+              neighbourCells.begin() + static_cast<std::ptrdiff_t>(end), topology.builtCells_.get() + begin);
+    std::copy(neighbourFaces.begin() + static_cast<std::ptrdiff_t>(begin),
+              neighbourFaces.begin() + static_cast<std::ptrdiff_t>(end), topology.builtFaces_.get() + begin);
+  });
+  topology.neighbourCell_ = topology.builtCells_.get();
+  topology.neighbourFace_ = topology.builtFaces_.get();
+  topology.checkStored(source);
+  return topology;
+}
+
+FaceTopology FaceTopology::fromStored(std::size_t cells, std::vector<mesh::CellId>&& neighbourCells,
+                                      std::vector<std::uint8_t>&& neighbourFaces, const std::string& source) {
+  checkStoredSizes(cells, neighbourCells.size(), neighbourFaces.size(), source);
+  FaceTopology topology;
+  topology.faceCount_ = cells * 6;
+  topology.storedCells_ = std::move(neighbourCells);
+  topology.storedFaces_ = std::move(neighbourFaces);
+  topology.neighbourCell_ = topology.storedCells_.data();
+  topology.neighbourFace_ = topology.storedFaces_.data();
+  topology.checkStored(source);
+  return topology;
+}
+
+void FaceTopology::checkStored(const std::string& source) {
+  const std::size_t cells = faceCount_ / 6;
+  const mesh::CellId* neighbourCells = neighbourCell_;
+  const std::uint8_t* neighbourFaces = neighbourFace_;
   // A table the walk can trust: every neighbour a cell of the mesh, every face number 0..5, and
   // every pairing mutual (the walk steps back across the face it came in by). The first face
   // that breaks it, in (cell, face) order, is reported.
   std::atomic<std::uint64_t> firstBad{std::numeric_limits<std::uint64_t>::max()};
   std::atomic<std::size_t> boundaryFaces{0};
-  parallelForChunks(topology.faceCount_, std::size_t{1} << 18, [&](std::size_t begin, std::size_t end) {
-    std::copy(neighbourCells.begin() + static_cast<std::ptrdiff_t>(begin),
-              neighbourCells.begin() + static_cast<std::ptrdiff_t>(end), topology.neighbourCell_.get() + begin);
-    std::copy(neighbourFaces.begin() + static_cast<std::ptrdiff_t>(begin),
-              neighbourFaces.begin() + static_cast<std::ptrdiff_t>(end), topology.neighbourFace_.get() + begin);
+  parallelForChunks(faceCount_, std::size_t{1} << 18, [&](std::size_t begin, std::size_t end) {
     std::size_t boundary = 0;
     for (std::size_t f = begin; f < end; ++f) {
       const mesh::CellId other = neighbourCells[f];
@@ -351,9 +394,8 @@ FaceTopology FaceTopology::fromStored(std::size_t cells, std::span<const mesh::C
   if (const std::uint64_t f = firstBad.load(); f != std::numeric_limits<std::uint64_t>::max())
     throwInputError(source, "face table: cell " + std::to_string(f / 6) + " face " + std::to_string(f % 6),
                     "names a neighbour that is not a cell of the mesh or does not name it back");
-  topology.interiorFaces_ = (topology.faceCount_ - boundaryFaces.load()) / 2;
-  topology.collectBoundaryFaces();
-  return topology;
+  interiorFaces_ = (faceCount_ - boundaryFaces.load()) / 2;
+  collectBoundaryFaces();
 }
 
 void FaceTopology::collectBoundaryFaces() {

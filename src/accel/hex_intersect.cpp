@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "vrf/core/error.h"
+#include "vrf/core/huge_pages.h"
 #include "vrf/core/parallel.h"
 
 namespace vrf::accel {
@@ -52,118 +53,60 @@ std::uint32_t orderedBits(float v) {
   return (bits & 0x80000000u) != 0 ? ~bits : bits | 0x80000000u;
 }
 
-/// The rank code of cellRankCode, fast: integer keys compared without branches. Returns false
-/// (leaving the work to cellRankCode and slowTriangleCodes) for a cell with a NaN coordinate or
-/// two corners at one position, where the order needs the node ids.
-bool fastCellRankCode(const mesh::HexMesh& mesh, mesh::CellId cell, std::uint32_t& code) {
-  const mesh::Hex& nodes = mesh.cells[cell];
-  PositionKey keys[8];
-  bool finite = true;
-  for (unsigned i = 0; i < 8; ++i) {
-    const Vec3f& p = mesh.points[nodes[i]];
-    finite &= !(std::isnan(p.x()) || std::isnan(p.y()) || std::isnan(p.z()));
-    keys[i] = {(std::uint64_t{orderedBits(p.x())} << 32) | orderedBits(p.y()), orderedBits(p.z())};
-  }
-  if (!finite) return false;
-  code = 0;
-  unsigned ties = 0;
-  for (unsigned i = 0; i < 8; ++i) {
-    unsigned rank = 0;
-    for (unsigned j = 0; j < 8; ++j) {
-      const bool sameXy = keys[j].xy == keys[i].xy;
-      rank += static_cast<unsigned>((keys[j].xy < keys[i].xy) | (sameXy & (keys[j].z < keys[i].z)));
-      ties += static_cast<unsigned>(sameXy & (keys[j].z == keys[i].z));
-    }
-    code |= rank << (3u * i);
-  }
-  return ties == 8;  // each corner equals itself only
-}
-
-/// The triangle-code words of any rank code, face by face (with a NaN coordinate the ranks need
-/// not be a permutation, which the table below assumes).
-std::array<std::uint64_t, 2> slowTriangleCodes(std::uint32_t ranks) {
-  std::array<std::uint64_t, 2> code{0, 0};
-  for (unsigned index = 0; index < 12; ++index) {
-    const SortedTriangle t = faceTriangle(ranks, index / 2u, index % 2u);
-    const std::uint64_t bits = t.a | (t.b << 3u) | (t.c << 6u) | (t.odd ? 1u << 9u : 0u);
-    code[index / 6u] |= bits << (10u * (index % 6u));
-  }
+/// The diagonal mask of a cell without NaN coordinates, fast: per face the lowest of its four
+/// corners by integer keys (three comparisons, no branches), its position's parity the face's
+/// bit, as faceSplitCorner gives it. Returns false (leaving the work to cellRankCode) where two
+/// compared corners share a position, whose order needs the node ids.
+bool fastDiagonalMask(const PositionKey* keys, unsigned& mask) {
+  bool tie = false;
+  // Corner b is lower than corner a: keys[b] < keys[a]; ties noted.
+  const auto lower = [&](unsigned a, unsigned b) {
+    const bool sameXy = keys[b].xy == keys[a].xy;
+    tie |= sameXy & (keys[b].z == keys[a].z);
+    return (keys[b].xy < keys[a].xy) | (sameXy & (keys[b].z < keys[a].z));
+  };
+  mask = 0;
   for (unsigned face = 0; face < 6; ++face) {
-    if ((faceSplitCorner(ranks, face) & 1u) != 0)
-      code[face / 3u] |= std::uint64_t{1} << (CellGeometry::kDiagonalShift + face % 3u);
+    const auto& q = kHexFaces[face];
+    // faceSplitCorner keeps the first of equal ranks; a tie falls back anyway.
+    const unsigned low01 = lower(q[0], q[1]) ? 1u : 0u;
+    const unsigned low23 = lower(q[2], q[3]) ? 3u : 2u;
+    const unsigned corner = lower(q[low01], q[low23]) ? low23 : low01;
+    mask |= (corner & 1u) << face;
   }
-  return code;
+  return !tie;
 }
 
-/// Bits of one face in the triangle-code words, for each relative order of its four corners'
-/// ranks: the two triangles (10 bits each, at 20 * (face % 3)) and the diagonal bit (at
-/// kDiagonalShift + face % 3), as faceTriangle and faceSplitCorner give them. Indexed by face
-/// and by the order, o0 + 4 o1 + 16 o2 + 64 o3, o_i the number of the face's corners ranked
-/// below corner i of kHexFaces.
-class FaceCodeTable {
- public:
-  FaceCodeTable() {
-    for (unsigned face = 0; face < 6; ++face) {
-      for (unsigned order = 0; order < 256; ++order) {
-        const unsigned o[4] = {order & 3u, (order >> 2) & 3u, (order >> 4) & 3u, (order >> 6) & 3u};
-        if ((1u << o[0] | 1u << o[1] | 1u << o[2] | 1u << o[3]) != 15u) continue;  // not a permutation
-        // A rank code with these relative ranks on the face (the other corners above them).
-        std::uint32_t rankCode = 0;
-        unsigned next = 4;
-        for (unsigned corner = 0; corner < 8; ++corner) {
-          unsigned rank = next;
-          for (unsigned i = 0; i < 4; ++i)
-            if (kHexFaces[face][i] == corner) rank = o[i];
-          if (rank == next) ++next;
-          rankCode |= rank << (3u * corner);
-        }
-        std::uint64_t bits = 0;
-        for (unsigned which = 0; which < 2; ++which) {
-          const SortedTriangle t = faceTriangle(rankCode, face, which);
-          const std::uint64_t triangle = t.a | (t.b << 3u) | (t.c << 6u) | (t.odd ? 1u << 9u : 0u);
-          bits |= triangle << (10u * ((face * 2u + which) % 6u));
-        }
-        if ((faceSplitCorner(rankCode, face) & 1u) != 0)
-          bits |= std::uint64_t{1} << (CellGeometry::kDiagonalShift + face % 3u);
-        bits_[face][order] = bits;
-      }
-    }
-  }
-
-  /// The triangle-code words of a cell with the given rank code.
-  std::array<std::uint64_t, 2> codes(std::uint32_t rankCode) const {
-    std::array<std::uint64_t, 2> code{0, 0};
-    for (unsigned face = 0; face < 6; ++face) {
-      const auto& q = kHexFaces[face];
-      const unsigned r[4] = {nodeRank(rankCode, q[0]), nodeRank(rankCode, q[1]), nodeRank(rankCode, q[2]),
-                             nodeRank(rankCode, q[3])};
-      unsigned order = 0;
-      for (unsigned i = 0; i < 4; ++i) {
-        const unsigned below = static_cast<unsigned>(r[0] < r[i]) + static_cast<unsigned>(r[1] < r[i]) +
-                               static_cast<unsigned>(r[2] < r[i]) + static_cast<unsigned>(r[3] < r[i]);
-        order |= below << (2u * i);
-      }
-      code[face / 3u] |= bits_[face][order];
-    }
-    return code;
-  }
-
- private:
-  std::uint64_t bits_[6][256] = {};
-};
+/// The diagonal mask of any rank code.
+unsigned rankDiagonalMask(std::uint32_t ranks) {
+  unsigned mask = 0;
+  for (unsigned face = 0; face < 6; ++face) mask |= (faceSplitCorner(ranks, face) & 1u) << face;
+  return mask;
+}
 
 }  // namespace
 
 CellGeometry::CellGeometry(const mesh::HexMesh& mesh) : mesh_(&mesh) {
   const auto start = std::chrono::steady_clock::now();
   if (mesh.cells.empty()) throwInputError("mesh", "", "no cells to trace rays through");
-  triangleCodes_ = std::vector<std::array<std::uint64_t, 2>>(mesh.cells.size());
-  static const FaceCodeTable table;
+  resizeInHugePages(diagonals_, mesh.cells.size());
   parallelForChunks(mesh.cells.size(), 1u << 14, [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) {
-      const auto cell = static_cast<mesh::CellId>(c);
-      std::uint32_t ranks = 0;
-      triangleCodes_[c] = fastCellRankCode(mesh, cell, ranks) ? table.codes(ranks) : slowTriangleCodes(cellRankCode(mesh, cell));
+      const mesh::Hex& nodes = mesh.cells[c];
+      PositionKey keys[8];
+      bool finite = true;
+      for (unsigned i = 0; i < 8; ++i) {
+        const Vec3f& p = mesh.points[nodes[i]];
+        finite &= !(std::isnan(p.x()) || std::isnan(p.y()) || std::isnan(p.z()));
+        keys[i] = {(std::uint64_t{orderedBits(p.x())} << 32) | orderedBits(p.y()), orderedBits(p.z())};
+      }
+      unsigned mask = 0;
+      if (!finite) {
+        mask = rankDiagonalMask(cellRankCode(mesh, static_cast<mesh::CellId>(c))) | 1u << kIrregularBit;
+      } else if (!fastDiagonalMask(keys, mask)) {
+        mask = rankDiagonalMask(cellRankCode(mesh, static_cast<mesh::CellId>(c)));
+      }
+      diagonals_[c] = static_cast<std::uint8_t>(mask);
     }
   });
   bounds_ = mesh.bounds();
@@ -173,6 +116,21 @@ CellGeometry::CellGeometry(const mesh::HexMesh& mesh) : mesh_(&mesh) {
     throwInputError("mesh", "bounds", "mesh has zero or non-finite extent");
   }
   buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+SortedTriangle CellGeometry::irregularTriangle(mesh::CellId cell, unsigned face, unsigned which) const {
+  return faceTriangle(cellRankCode(*mesh_, cell), face, which);
+}
+
+CellTriangles CellGeometry::triangles(mesh::CellId cell) const {
+  CellTriangles out;
+  if ((diagonals_[cell] >> kIrregularBit) != 0) {
+    const std::uint32_t ranks = cellRankCode(*mesh_, cell);
+    for (unsigned index = 0; index < 12; ++index) out[index] = faceTriangle(ranks, index / 2u, index % 2u);
+    return out;
+  }
+  for (unsigned index = 0; index < 12; ++index) out[index] = triangle(cell, index / 2u, index % 2u);
+  return out;
 }
 
 ShearedRay::ShearedRay(const Ray& ray) : origin(ray.origin) {

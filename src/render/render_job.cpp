@@ -370,10 +370,10 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
         double storedTopologySeconds = 0.0;
         if (!mesh.cells.empty() && !table.neighbourCells.empty() &&
             scene.sampling.traversal == accel::TraversalKind::FaceWalk) {
-          // The cache's table: checked and copied, not matched again.
+          // The cache's table: checked and taken over, not matched again.
           const auto tableStart = Clock::now();
           accel::FaceTopology topology = accel::FaceTopology::fromStored(
-              mesh.cellCount(), table.neighbourCells, table.neighbourFaces, frameSource->source());
+              mesh.cellCount(), std::move(table.neighbourCells), std::move(table.neighbourFaces), frameSource->source());
           table = {};
           storedTopologySeconds = secondsSince(tableStart);
           traversal = accel::makeFaceWalkTraversal(mesh, std::move(topology));

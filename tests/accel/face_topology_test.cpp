@@ -186,6 +186,49 @@ TEST(FaceTopology, GridCountsAndFaceNumbering) {
         }
 }
 
+TEST(FaceTopology, StoredTableTakenOverEqualsTheBuiltOneAndKeepsTheChecks) {
+  const int nx = 3, ny = 4, nz = 5;
+  const mesh::HexMesh m = gridMesh(nx, ny, nz);
+  const FaceTopology built(m);
+  const std::vector<mesh::CellId> cells(built.neighbourCells().begin(), built.neighbourCells().end());
+  const std::vector<std::uint8_t> faces(built.neighbourFaces().begin(), built.neighbourFaces().end());
+  const FaceTopology taken =
+      FaceTopology::fromStored(m.cells.size(), std::vector<mesh::CellId>(cells), std::vector<std::uint8_t>(faces), "t");
+  ASSERT_EQ(taken.boundaryFaces().size(), 2u * (nx * ny + ny * nz + nz * nx));
+  EXPECT_EQ(taken.interiorFaceCount(), built.interiorFaceCount());
+  for (mesh::CellId c = 0; c < m.cells.size(); ++c)
+    for (unsigned f = 0; f < 6; ++f) {
+      EXPECT_EQ(taken.neighbour(c, f), built.neighbour(c, f));
+      if (built.neighbour(c, f) != kNoCell) {
+        EXPECT_EQ(taken.neighbourFace(c, f), built.neighbourFace(c, f));
+      }
+    }
+  // A moved-from topology keeps naming the same arrays (the table is not copied on a move).
+  FaceTopology moved = FaceTopology::fromStored(m.cells.size(), std::vector<mesh::CellId>(cells),
+                                                std::vector<std::uint8_t>(faces), "t");
+  const mesh::CellId* where = moved.neighbourCells().data();
+  const FaceTopology target(std::move(moved));
+  EXPECT_EQ(target.neighbourCells().data(), where);
+  EXPECT_EQ(target.neighbour(cellIndex(1, 1, 1, nx, ny), 1), cellIndex(2, 1, 1, nx, ny));
+  // The same errors as the copying overload: a pairing that is not mutual, a wrong size.
+  const auto errorOf = [&](std::vector<mesh::CellId> c, std::vector<std::uint8_t> f, std::size_t count) {
+    try {
+      (void)FaceTopology::fromStored(count, std::move(c), std::move(f), "f.vrfcache");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::vector<mesh::CellId> broken = cells;
+  const std::size_t face = std::size_t{cellIndex(1, 1, 1, nx, ny)} * 6 + 1;
+  broken[face] = cellIndex(0, 0, 0, nx, ny);
+  EXPECT_EQ(errorOf(broken, faces, m.cells.size()),
+            "f.vrfcache: face table: cell " + std::to_string(face / 6) +
+                " face 1: names a neighbour that is not a cell of the mesh or does not name it back");
+  EXPECT_EQ(errorOf(cells, faces, m.cells.size() + 1),
+            "f.vrfcache: face table: has 360 and 360 entries for 61 cells (6 per cell)");
+}
+
 TEST(FaceTopology, PeriodicDirectionHasNoBoundary) {
   const int nx = 6, ny = 2, nz = 2;
   const FaceTopology topology(gridMesh(nx, ny, nz, true));

@@ -54,6 +54,10 @@ class FaceTopology {
   /// table: cell C face F: ..."), the boundary list rebuilt. The same table as building it.
   static FaceTopology fromStored(std::size_t cells, std::span<const mesh::CellId> neighbourCells,
                                  std::span<const std::uint8_t> neighbourFaces, const std::string& source);
+  /// The same, taking the two arrays over instead of copying them (no second copy of the table
+  /// in memory, no fresh pages to fault in); the same checks and errors.
+  static FaceTopology fromStored(std::size_t cells, std::vector<mesh::CellId>&& neighbourCells,
+                                 std::vector<std::uint8_t>&& neighbourFaces, const std::string& source);
 
   /// The cell across face `face` of `cell`, or kNoCell on the boundary.
   mesh::CellId neighbour(mesh::CellId cell, unsigned face) const {
@@ -70,19 +74,27 @@ class FaceTopology {
   /// Bytes held by the table (neighbour cells and faces, boundary list).
   std::size_t memoryBytes() const;
   /// The whole table, 6 entries per cell in (cell, face) order: what a prepared cache stores.
-  std::span<const mesh::CellId> neighbourCells() const { return {neighbourCell_.get(), faceCount_}; }
-  std::span<const std::uint8_t> neighbourFaces() const { return {neighbourFace_.get(), faceCount_}; }
+  std::span<const mesh::CellId> neighbourCells() const { return {neighbourCell_, faceCount_}; }
+  std::span<const std::uint8_t> neighbourFaces() const { return {neighbourFace_, faceCount_}; }
 
  private:
   FaceTopology() = default;
   /// Fills boundary_ from the neighbour table.
   void collectBoundaryFaces();
+  /// fromStored's checks on the table now held, and the boundary list.
+  void checkStored(const std::string& source);
 
   std::size_t faceCount_ = 0;
-  // Arrays rather than vectors: every entry is written once by the parallel matching, so the
-  // serial zero-fill a vector would do first is skipped.
-  std::unique_ptr<mesh::CellId[]> neighbourCell_;  ///< 6 per cell.
-  std::unique_ptr<std::uint8_t[]> neighbourFace_;  ///< 6 per cell.
+  // Arrays rather than vectors where the table is built: every entry is written once by the
+  // parallel matching, so the serial zero-fill a vector would do first is skipped. A stored
+  // table taken over stays in its vectors. The pointers name whichever holds the table (both
+  // kinds of buffer keep their address when the object is moved).
+  std::unique_ptr<mesh::CellId[]> builtCells_;
+  std::unique_ptr<std::uint8_t[]> builtFaces_;
+  std::vector<mesh::CellId> storedCells_;
+  std::vector<std::uint8_t> storedFaces_;
+  const mesh::CellId* neighbourCell_ = nullptr;  ///< 6 per cell.
+  const std::uint8_t* neighbourFace_ = nullptr;  ///< 6 per cell.
   std::vector<CellFace> boundary_;
   std::size_t interiorFaces_ = 0;
 };

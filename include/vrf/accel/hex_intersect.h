@@ -132,13 +132,20 @@ inline SortedTriangle faceTriangle(std::uint32_t rankCode, unsigned face, unsign
   return {v[0], v[1], v[2], odd};
 }
 
-/// Read-only view of a mesh plus the per-cell data the intersection kernel needs: for each cell
-/// its 12 face triangles (face * 2 + which) as local node indices in key order plus parity,
-/// 10 bits each, precomputed from the node keys (16 bytes per cell). The mesh must outlive this
-/// object and must not change.
+/// The 12 triangles of a cell (face * 2 + which), as faceTriangle() gives them.
+using CellTriangles = std::array<SortedTriangle, 12>;
+
+/// Read-only view of a mesh plus the per-cell data the intersection kernel needs: one byte per
+/// cell, the diagonal that splits each face (bits 0..5) and whether the cell has a NaN
+/// coordinate (bit kIrregularBit). A face's triangles in key order are derived where they are
+/// needed from the corner positions, with the same node order as the rank code (x, then y, then
+/// z; then global id or index; then corner): the split corner is one of the two ends of the
+/// stored diagonal (one comparison) and a triangle's other two corners are put in order (one
+/// more). So triangle() equals faceTriangle() on the cell's ranks, bit for bit, at 1 instead of
+/// 16 bytes per cell. The mesh must outlive this object and must not change.
 class CellGeometry {
  public:
-  /// Computes the triangle codes in parallel. Throws InputError if the mesh has no cells.
+  /// Computes the diagonal masks in parallel. Throws InputError if the mesh has no cells.
   explicit CellGeometry(const mesh::HexMesh& mesh);
 
   /// The mesh this view reads.
@@ -149,23 +156,51 @@ class CellGeometry {
   const Vec3f& point(mesh::NodeId node) const { return mesh_->points[node]; }
   /// Connectivity of a cell.
   const mesh::Hex& cell(mesh::CellId cell) const { return mesh_->cells[cell]; }
+  /// Whether local corner j of `cell` comes before corner i in the node order of the rank code.
+  /// A strict total order on the corners of a cell without NaN coordinates.
+  bool cornerBefore(mesh::CellId cell, unsigned j, unsigned i) const {
+    const mesh::Hex& nodes = mesh_->cells[cell];
+    const Vec3f& a = mesh_->points[nodes[j]];
+    const Vec3f& b = mesh_->points[nodes[i]];
+    if (a.x() != b.x()) return a.x() < b.x();
+    if (a.y() != b.y()) return a.y() < b.y();
+    if (a.z() != b.z()) return a.z() < b.z();
+    return tiedCornerBefore(nodes, j, i);
+  }
   /// Triangle `which` of face `face` of `cell`: the same as faceTriangle() on the cell's ranks.
   SortedTriangle triangle(mesh::CellId cell, unsigned face, unsigned which) const {
-    const unsigned index = face * 2u + which;
-    const std::uint64_t word = triangleCodes_[cell][index / 6u];
-    const auto bits = static_cast<unsigned>(word >> (10u * (index % 6u)));
-    return {static_cast<std::uint8_t>(bits & 7u), static_cast<std::uint8_t>((bits >> 3) & 7u),
-            static_cast<std::uint8_t>((bits >> 6) & 7u), ((bits >> 9) & 1u) != 0};
+    const unsigned flags = diagonals_[cell];
+    if ((flags >> kIrregularBit) != 0) return irregularTriangle(cell, face, which);
+    const auto& q = kHexFaces[face];
+    const unsigned d = (flags >> face) & 1u;
+    // faceSplitCorner: the lower of the diagonal's two ends.
+    const unsigned c0 = cornerBefore(cell, q[d + 2u], q[d]) ? d + 2u : d;
+    return orderedTriangle(cell, q[c0], q[(c0 + 1u + which) & 3u], q[(c0 + 2u + which) & 3u]);
   }
+  /// Triangle `half` (0: (q_d, q_d+1, q_d+2), 1: (q_d, q_d+2, q_d+3) in kHexFaces order, d the
+  /// face's diagonal) of face `face` in key order, and in `which` its number for triangle().
+  SortedTriangle diagonalTriangle(mesh::CellId cell, unsigned face, unsigned half, unsigned& which) const {
+    const unsigned flags = diagonals_[cell];
+    const auto& q = kHexFaces[face];
+    const unsigned d = (flags >> face) & 1u;
+    if ((flags >> kIrregularBit) != 0) {
+      // Triangle 0 starts at the split corner; it is half 0 when that corner is q_d.
+      which = half ^ static_cast<unsigned>(irregularTriangle(cell, face, 0).a != q[d]);
+      return irregularTriangle(cell, face, which);
+    }
+    const bool far = cornerBefore(cell, q[d + 2u], q[d]);
+    which = half ^ static_cast<unsigned>(far);
+    const unsigned c0 = far ? d + 2u : d;
+    return orderedTriangle(cell, q[c0], q[(c0 + 1u + which) & 3u], q[(c0 + 2u + which) & 3u]);
+  }
+  /// All 12 triangles of `cell` (face * 2 + which).
+  CellTriangles triangles(mesh::CellId cell) const;
   /// Which diagonal splits each face: bit f set when face f of `cell` is split along its nodes
-  /// (1, 3) of kHexFaces, clear for (0, 2). Kept in the spare top bits of the triangle codes.
-  unsigned diagonalMask(mesh::CellId cell) const {
-    const std::array<std::uint64_t, 2>& words = triangleCodes_[cell];
-    return static_cast<unsigned>((words[0] >> kDiagonalShift) | ((words[1] >> kDiagonalShift) << 3u)) & 63u;
-  }
-  /// Bit position of the three faces' diagonal bits in each triangle-code word (6 triangles of
-  /// 10 bits fill bits 0..59).
-  static constexpr unsigned kDiagonalShift = 60;
+  /// (1, 3) of kHexFaces, clear for (0, 2).
+  unsigned diagonalMask(mesh::CellId cell) const { return diagonals_[cell] & 63u; }
+  /// Bit of the per-cell byte that marks a cell with a NaN coordinate, whose ranks need not be a
+  /// permutation: its triangles come from the rank code itself.
+  static constexpr unsigned kIrregularBit = 7;
   /// Bounds of all nodes.
   const Bounds3f& bounds() const { return bounds_; }
   /// Longest side of the bounds: the length scale of tolerances.
@@ -173,13 +208,29 @@ class CellGeometry {
   /// Tolerance on t for "the same point" along a ray near parameter t (core/tolerances.h).
   double tieTolerance(double t) const { return kTieTolerance * (extent_ + std::abs(t)); }
   /// Bytes of the data this object adds to the mesh.
-  std::size_t memoryBytes() const { return triangleCodes_.size() * sizeof(triangleCodes_[0]); }
-  /// Wall seconds the constructor took (the triangle codes).
+  std::size_t memoryBytes() const { return diagonals_.size() * sizeof(diagonals_[0]); }
+  /// Wall seconds the constructor took (the diagonal masks).
   double buildSeconds() const { return buildSeconds_; }
 
  private:
+  /// cornerBefore for two corners at one position: by global id (or index), then corner.
+  bool tiedCornerBefore(const mesh::Hex& nodes, unsigned j, unsigned i) const {
+    const bool global = mesh_->globalNodeIds.size() == mesh_->points.size();
+    const std::int64_t kj = global ? mesh_->globalNodeIds[nodes[j]] : static_cast<std::int64_t>(nodes[j]);
+    const std::int64_t ki = global ? mesh_->globalNodeIds[nodes[i]] : static_cast<std::int64_t>(nodes[i]);
+    return kj < ki || (kj == ki && j < i);
+  }
+  /// The triangle (v0, v1, v2), v0 its lowest corner, in key order: faceTriangle's three-element
+  /// sort, of which only the exchange of v1 and v2 can happen.
+  SortedTriangle orderedTriangle(mesh::CellId cell, std::uint8_t v0, std::uint8_t v1, std::uint8_t v2) const {
+    if (cornerBefore(cell, v2, v1)) return {v0, v2, v1, true};
+    return {v0, v1, v2, false};
+  }
+  /// triangle() of a cell with a NaN coordinate: faceTriangle() on its rank code.
+  SortedTriangle irregularTriangle(mesh::CellId cell, unsigned face, unsigned which) const;
+
   const mesh::HexMesh* mesh_;
-  std::vector<std::array<std::uint64_t, 2>> triangleCodes_;
+  std::vector<std::uint8_t> diagonals_;
   Bounds3f bounds_;
   double extent_ = 0.0;
   double buildSeconds_ = 0.0;
@@ -268,8 +319,9 @@ inline int intersectCell(const CellGeometry& geometry, mesh::CellId cell, const 
   unsigned hitMask = 0;
   bool odd[12];
   std::uint8_t a[12], b[12], c[12];
+  const CellTriangles triangles = geometry.triangles(cell);
   for (unsigned index = 0; index < 12; ++index) {
-    const SortedTriangle tri = geometry.triangle(cell, index / 2u, index % 2u);
+    const SortedTriangle tri = triangles[index];
     a[index] = tri.a;
     b[index] = tri.b;
     c[index] = tri.c;
