@@ -1,6 +1,6 @@
 #include "vrf/accel/hex_intersect.h"
 
-#include <bit>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -40,41 +40,46 @@ std::uint32_t cellRankCode(const mesh::HexMesh& mesh, mesh::CellId cell) {
   return code;
 }
 
-/// A corner's position as an integer key that orders like the float comparison of
-/// cellRankCode (x, then y, then z): each coordinate's bits made order-preserving, -0 and +0
-/// made one. Only for cells without NaN coordinates (a NaN compares unlike any integer).
-struct PositionKey {
-  std::uint64_t xy = 0;
-  std::uint32_t z = 0;
-};
-
-std::uint32_t orderedBits(float v) {
-  const auto bits = std::bit_cast<std::uint32_t>(v + 0.0f);  // -0 + 0 = +0
-  return (bits & 0x80000000u) != 0 ? ~bits : bits | 0x80000000u;
+/// Whether position b comes before position a in cellRankCode's float order (x, then y, then
+/// z), for coordinates without NaN; two equal positions set `tie` (their order needs the node
+/// ids). Branches rather than masks: one coordinate almost always decides, and which one is the
+/// same for every cell of a regular grid, so the branches predict well (and cost a third of the
+/// instructions of comparing order-preserving integer keys).
+inline bool positionBefore(const Vec3f& b, const Vec3f& a, bool& tie) {
+  if (b.x() != a.x()) return b.x() < a.x();
+  if (b.y() != a.y()) return b.y() < a.y();
+  if (b.z() != a.z()) return b.z() < a.z();
+  tie = true;
+  return false;
 }
 
 /// The diagonal mask of a cell without NaN coordinates, fast: per face the lowest of its four
-/// corners by integer keys (three comparisons, no branches), its position's parity the face's
-/// bit, as faceSplitCorner gives it. Returns false (leaving the work to cellRankCode) where two
-/// compared corners share a position, whose order needs the node ids.
-bool fastDiagonalMask(const PositionKey* keys, unsigned& mask) {
+/// corners (a tournament of three comparisons), its position's parity the face's bit, as
+/// faceSplitCorner gives it. Returns false (leaving the work to cellRankCode) where two compared
+/// corners share a position.
+bool fastDiagonalMask(const mesh::HexMesh& mesh, const mesh::Hex& nodes, unsigned& mask) {
+  Vec3f p[8];
+  for (unsigned i = 0; i < 8; ++i) p[i] = mesh.points[nodes[i]];
   bool tie = false;
-  // Corner b is lower than corner a: keys[b] < keys[a]; ties noted.
-  const auto lower = [&](unsigned a, unsigned b) {
-    const bool sameXy = keys[b].xy == keys[a].xy;
-    tie |= sameXy & (keys[b].z == keys[a].z);
-    return (keys[b].xy < keys[a].xy) | (sameXy & (keys[b].z < keys[a].z));
-  };
   mask = 0;
   for (unsigned face = 0; face < 6; ++face) {
     const auto& q = kHexFaces[face];
-    // faceSplitCorner keeps the first of equal ranks; a tie falls back anyway.
-    const unsigned low01 = lower(q[0], q[1]) ? 1u : 0u;
-    const unsigned low23 = lower(q[2], q[3]) ? 3u : 2u;
-    const unsigned corner = lower(q[low01], q[low23]) ? low23 : low01;
+    const unsigned low01 = positionBefore(p[q[1]], p[q[0]], tie) ? 1u : 0u;
+    const unsigned low23 = positionBefore(p[q[3]], p[q[2]], tie) ? 3u : 2u;
+    const unsigned corner = positionBefore(p[q[low23]], p[q[low01]], tie) ? low23 : low01;
     mask |= (corner & 1u) << face;
   }
   return !tie;
+}
+
+/// Whether a node coordinate of the cell is NaN.
+bool hasNaN(const mesh::HexMesh& mesh, const mesh::Hex& nodes) {
+  bool nan = false;
+  for (unsigned i = 0; i < 8; ++i) {
+    const Vec3f& p = mesh.points[nodes[i]];
+    nan |= std::isnan(p.x()) | std::isnan(p.y()) | std::isnan(p.z());
+  }
+  return nan;
 }
 
 /// The diagonal mask of any rank code.
@@ -90,20 +95,25 @@ CellGeometry::CellGeometry(const mesh::HexMesh& mesh) : mesh_(&mesh) {
   const auto start = std::chrono::steady_clock::now();
   if (mesh.cells.empty()) throwInputError("mesh", "", "no cells to trace rays through");
   resizeInHugePages(diagonals_, mesh.cells.size());
+  // One pass over the nodes first: in a mesh without NaN coordinates (every mesh a reader
+  // accepts today) no cell needs its own check.
+  std::atomic<bool> anyNaN{false};
+  parallelForChunks(mesh.points.size(), 1u << 16, [&](std::size_t begin, std::size_t end) {
+    bool nan = false;
+    for (std::size_t n = begin; n < end; ++n) {
+      const Vec3f& p = mesh.points[n];
+      nan |= std::isnan(p.x()) | std::isnan(p.y()) | std::isnan(p.z());
+    }
+    if (nan) anyNaN = true;
+  });
+  const bool checkCells = anyNaN.load();
   parallelForChunks(mesh.cells.size(), 1u << 14, [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) {
       const mesh::Hex& nodes = mesh.cells[c];
-      PositionKey keys[8];
-      bool finite = true;
-      for (unsigned i = 0; i < 8; ++i) {
-        const Vec3f& p = mesh.points[nodes[i]];
-        finite &= !(std::isnan(p.x()) || std::isnan(p.y()) || std::isnan(p.z()));
-        keys[i] = {(std::uint64_t{orderedBits(p.x())} << 32) | orderedBits(p.y()), orderedBits(p.z())};
-      }
       unsigned mask = 0;
-      if (!finite) {
+      if (checkCells && hasNaN(mesh, nodes)) {
         mask = rankDiagonalMask(cellRankCode(mesh, static_cast<mesh::CellId>(c))) | 1u << kIrregularBit;
-      } else if (!fastDiagonalMask(keys, mask)) {
+      } else if (!fastDiagonalMask(mesh, nodes, mask)) {
         mask = rankDiagonalMask(cellRankCode(mesh, static_cast<mesh::CellId>(c)));
       }
       diagonals_[c] = static_cast<std::uint8_t>(mask);
