@@ -58,16 +58,21 @@ inline bool positionBefore(const Vec3f& b, const Vec3f& a, bool& tie) {
 /// faceSplitCorner gives it. Returns false (leaving the work to cellRankCode) where two compared
 /// corners share a position.
 bool fastDiagonalMask(const mesh::HexMesh& mesh, const mesh::Hex& nodes, unsigned& mask) {
-  Vec3f p[8];
-  for (unsigned i = 0; i < 8; ++i) p[i] = mesh.points[nodes[i]];
+  // Pointers, not copies: the comparisons read the one or two coordinates they need.
+  const Vec3f* p[8];
+  for (unsigned i = 0; i < 8; ++i) p[i] = &mesh.points[nodes[i]];
   bool tie = false;
   mask = 0;
+#pragma GCC unroll 6
   for (unsigned face = 0; face < 6; ++face) {
     const auto& q = kHexFaces[face];
-    const unsigned low01 = positionBefore(p[q[1]], p[q[0]], tie) ? 1u : 0u;
-    const unsigned low23 = positionBefore(p[q[3]], p[q[2]], tie) ? 3u : 2u;
-    const unsigned corner = positionBefore(p[q[low23]], p[q[low01]], tie) ? low23 : low01;
-    mask |= (corner & 1u) << face;
+    const bool low1 = positionBefore(*p[q[1]], *p[q[0]], tie);
+    const bool low3 = positionBefore(*p[q[3]], *p[q[2]], tie);
+    const Vec3f& first = low1 ? *p[q[1]] : *p[q[0]];
+    const Vec3f& second = low3 ? *p[q[3]] : *p[q[2]];
+    // The lowest corner is at an odd position (q1 or q3) when the winner of its pair is.
+    const bool odd = positionBefore(second, first, tie) ? low3 : low1;
+    mask |= static_cast<unsigned>(odd) << face;
   }
   return !tie;
 }
