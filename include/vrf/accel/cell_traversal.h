@@ -47,7 +47,7 @@ struct TraversalStats {
 
 /// Wall seconds of the steps that built a traversal (zero for a step it does not have).
 struct TraversalBuildTimes {
-  double triangleCodes = 0.0;  ///< Per-cell triangle codes (CellGeometry), shared by every traversal.
+  double triangleCodes = 0.0;  ///< Per-cell diagonal masks (CellGeometry), shared by every traversal.
   double faceTopology = 0.0;   ///< Face-neighbour table (face walk).
   double boundaryBvh = 0.0;    ///< BVH over the boundary faces (face walk).
   double cellBvh = 0.0;        ///< BVH over all cell boxes (all-hits; the face walk's fallback, once built).
@@ -94,7 +94,7 @@ std::unique_ptr<CellTraversal> makeCellTraversal(const mesh::HexMesh& mesh,
                                                  TraversalKind kind = TraversalKind::FaceWalk);
 
 /// The face walk of `mesh` over its face table built before (a prepared cache: only the
-/// triangle codes and the boundary BVH are built here). The table must be `mesh`'s.
+/// diagonal masks and the boundary BVH are built here). The table must be `mesh`'s.
 std::unique_ptr<CellTraversal> makeFaceWalkTraversal(const mesh::HexMesh& mesh, FaceTopology topology);
 
 }  // namespace vrf::accel

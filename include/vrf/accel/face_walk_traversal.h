@@ -57,7 +57,7 @@ class FaceWalkTraversal final : public CellTraversal {
   std::size_t memoryBytes() const override;
   /// Seconds for the table and the boundary BVH.
   double buildSeconds() const override { return topologySeconds_ + boundaryBvhSeconds_; }
-  /// The triangle codes, the table and the boundary BVH; the fallback is built on demand while
+  /// The diagonal masks, the table and the boundary BVH; the fallback is built on demand while
   /// rendering and counted there.
   TraversalBuildTimes buildTimes() const override {
     return {geometry_->buildSeconds(), topologySeconds_, boundaryBvhSeconds_, 0.0};
