@@ -253,6 +253,23 @@ void expectReferenceTriangleCodes(const mesh::HexMesh& m) {
       }
     }
     mismatches += g.diagonalMask(c) != mask ? 1 : 0;
+    // The exit test's view: half h of face f on its diagonal d is (q_d, q_d+1, q_d+2) for h = 0
+    // and (q_d, q_d+2, q_d+3) for h = 1, whichever corner is lowest; the triangle it names by
+    // `which` has exactly those corners.
+    for (unsigned face = 0; face < 6; ++face) {
+      const auto& q = kHexFaces[face];
+      const unsigned d = (mask >> face) & 1u;
+      for (unsigned half = 0; half < 2; ++half) {
+        const unsigned corners = 1u << q[d] | 1u << q[(d + 1 + half) % 4] | 1u << q[(d + 2 + half) % 4];
+        unsigned which = 9;
+        const SortedTriangle got = g.diagonalTriangle(c, face, half, which);
+        const SortedTriangle want = faceTriangle(ranks, face, which < 2 ? which : 0);
+        mismatches += which > 1 || (1u << got.a | 1u << got.b | 1u << got.c) != corners || want.a != got.a ||
+                              want.b != got.b || want.c != got.c || want.odd != got.odd
+                          ? 1
+                          : 0;
+      }
+    }
   }
   EXPECT_EQ(mismatches, 0u);
 }
