@@ -1,22 +1,26 @@
 #include "vrf/io/prepared_cache.h"
 
+#include <fcntl.h>
 #include <libdeflate.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <set>
+#include <type_traits>
 
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
+#include "vrf/core/huge_pages.h"
 #include "vrf/core/parallel.h"
 #include "vrf/core/version_config.h"
-#include "vrf/io/mapped_file.h"
+#include "vrf/io/input_file.h"
 #include "vrf/io/mesh_reader.h"
 
 namespace vrf::io {
@@ -63,8 +67,8 @@ struct Section {
 };
 
 /// CRC-32 (zlib's polynomial) of `size` bytes, in parallel blocks combined in order: the same
-/// value for any thread count. With `copyTo`, the bytes are also copied there block by block.
-std::uint32_t blockCrc(const void* data, std::size_t size, void* copyTo = nullptr) {
+/// value for any thread count.
+std::uint32_t blockCrc(const void* data, std::size_t size) {
   const std::size_t blocks = (size + kChecksumBlock - 1) / kChecksumBlock;
   std::vector<std::uint32_t> crcs(blocks);
   parallelForChunks(blocks, 1, [&](std::size_t begin, std::size_t end) {
@@ -72,7 +76,6 @@ std::uint32_t blockCrc(const void* data, std::size_t size, void* copyTo = nullpt
       const std::size_t offset = b * kChecksumBlock;
       const std::size_t length = std::min(kChecksumBlock, size - offset);
       const auto* source = static_cast<const unsigned char*>(data) + offset;
-      if (copyTo) std::memcpy(static_cast<unsigned char*>(copyTo) + offset, source, length);
       crcs[b] = static_cast<std::uint32_t>(libdeflate_crc32(0, source, length));
     }
   });
@@ -287,7 +290,7 @@ ParsedHeader parseHeader(std::string_view bytes, std::uint64_t fileSize, const s
     if (s.bytes != expected)
       in.fail(place, std::to_string(s.bytes) + " bytes, but " + std::to_string(h.nodes) + " nodes and " +
                          std::to_string(h.cells) + " cells need " + std::to_string(expected));
-    if (s.offset % kSectionAlignment != 0 || s.offset < end)
+    if (s.offset != alignUp(end))
       in.fail(place, "offset " + std::to_string(s.offset) + " is not the next 64-byte boundary after the previous data");
     if (s.offset > fileSize || s.bytes > fileSize - s.offset)
       throwInputError(source, place, "truncated: the section ends at byte " + std::to_string(s.offset + s.bytes) +
@@ -313,14 +316,147 @@ ParsedHeader parseHeader(std::string_view bytes, std::uint64_t fileSize, const s
   return parsed;
 }
 
+/// Copies `length` bytes at `offset` of the cache into `to`: from memory, or from the file.
+using ReadCacheBytes = std::function<void(std::uint64_t offset, std::size_t length, void* to)>;
+
+/// First cell of `cells` (numbered from `firstCell`) that names a node >= `nodes`, or SIZE_MAX.
+std::size_t firstCellPastNodes(const mesh::Hex* cells, std::size_t count, std::size_t firstCell, std::uint64_t nodes) {
+  for (std::size_t c = 0; c < count; ++c)
+    for (const mesh::NodeId n : cells[c])
+      if (n >= nodes) return firstCell + c;
+  return std::numeric_limits<std::size_t>::max();
+}
+
+/// Reads section `s` into `out` in parallel blocks, each checksummed while it is still in the
+/// processor's cache, and for the cells each node id checked against `nodes` in the same pass.
+/// The storage is advised into huge pages before its first touch (a fault per 4 KiB page costs
+/// seconds on a virtual machine for gigabytes), and the bytes are read with pread rather than
+/// copied out of a mapping, whose pages would fault in a second time.
 template <class T>
-void copySection(std::string_view bytes, const Section& s, std::vector<T>& out, const std::string& source) {
-  out.resize(s.bytes / sizeof(T));
-  const std::uint32_t crc = blockCrc(bytes.data() + s.offset, s.bytes, static_cast<void*>(out.data()));
-  if (crc != s.crc)
+void readSection(const ReadCacheBytes& read, const Section& s, std::vector<T>& out, std::uint64_t nodes,
+                 const std::string& source) {
+  static_assert(kChecksumBlock % sizeof(mesh::Hex) == 0, "a block holds whole cells");
+  resizeInHugePages(out, s.bytes / sizeof(T));
+  auto* data = reinterpret_cast<unsigned char*>(out.data());
+  const std::size_t size = s.bytes;
+  const std::size_t blocks = (size + kChecksumBlock - 1) / kChecksumBlock;
+  std::vector<std::uint32_t> crcs(blocks);
+  std::vector<std::size_t> badCells(blocks, std::numeric_limits<std::size_t>::max());
+  parallelForChunks(blocks, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t b = begin; b < end; ++b) {
+      const std::size_t offset = b * kChecksumBlock;
+      const std::size_t length = std::min(kChecksumBlock, size - offset);
+      read(s.offset + offset, length, data + offset);
+      crcs[b] = static_cast<std::uint32_t>(libdeflate_crc32(0, data + offset, length));
+      if constexpr (std::is_same_v<T, mesh::Hex>)
+        badCells[b] = firstCellPastNodes(reinterpret_cast<const mesh::Hex*>(data + offset), length / sizeof(T),
+                                         offset / sizeof(T), nodes);
+    }
+  });
+  uLong crc = crc32(0L, Z_NULL, 0);
+  for (std::size_t b = 0; b < blocks; ++b)
+    crc = crc32_combine(crc, crcs[b], static_cast<z_off_t>(std::min(kChecksumBlock, size - b * kChecksumBlock)));
+  if (static_cast<std::uint32_t>(crc) != s.crc)
     throwInputError(source, std::string(kindName(s.kind)) + (s.name.empty() ? "" : " '" + s.name + "'"),
                     "checksum mismatch (the cache is corrupt)");
+  // Node ids index the points: one out of range would read outside them.
+  const std::size_t bad = *std::min_element(badCells.begin(), badCells.end());
+  if (bad != std::numeric_limits<std::size_t>::max())
+    throwInputError(source, "cells", "cell " + std::to_string(bad) + " names a node past the " + std::to_string(nodes) +
+                                         " nodes");
 }
+
+/// Everything after the header: the memory budget, the zero padding, every section.
+PreparedCacheContents decodeSections(const ParsedHeader& parsed, const ReadCacheBytes& read, const std::string& source,
+                                     std::uint64_t memoryBudgetBytes) {
+  MemoryEstimate memory(memoryBudgetBytes, source);
+  for (const Section& s : parsed.sections) memory.add(s.bytes, kindName(s.kind), "the section");
+
+  // The padding before each section is zero as written: a flipped bit there is corruption too.
+  std::uint64_t previousEnd = parsed.headerBytes;
+  for (const Section& s : parsed.sections) {
+    std::array<char, kSectionAlignment> padding{};
+    const std::uint64_t length = s.offset - previousEnd;
+    if (length > padding.size()) throw InternalError("prepared cache: a section's offset was not checked");
+    read(previousEnd, length, padding.data());
+    if (std::string_view(padding.data(), length).find_first_not_of('\0') != std::string_view::npos)
+      throwInputError(source, kindName(s.kind), "the padding before the section is not zero (the cache is corrupt)");
+    previousEnd = s.offset + s.bytes;
+  }
+
+  PreparedCacheContents contents;
+  contents.header = parsed.header;
+  mesh::HexMesh& mesh = contents.mesh;
+  const std::uint64_t nodes = parsed.header.nodes;
+  for (const Section& s : parsed.sections) {
+    switch (s.kind) {
+      case SectionKind::Points: readSection(read, s, mesh.points, nodes, source); break;
+      case SectionKind::Cells: readSection(read, s, mesh.cells, nodes, source); break;
+      case SectionKind::NeighbourCells: readSection(read, s, contents.neighbourCells, nodes, source); break;
+      case SectionKind::NeighbourFaces: readSection(read, s, contents.neighbourFaces, nodes, source); break;
+      case SectionKind::PointArray: {
+        mesh::DataArray array;
+        array.name = s.name;
+        array.components = static_cast<int>(s.components);
+        readSection(read, s, array.values, nodes, source);
+        mesh.pointData.add(std::move(array));
+        break;
+      }
+    }
+  }
+  return contents;
+}
+
+/// A cache file open for pread; closed when it goes.
+class CacheFile {
+ public:
+  explicit CacheFile(const std::filesystem::path& path) : source_(path.string()) {
+    requireRegularFile(path);
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throwInputError(source_, "", std::string("cannot open: ") + std::strerror(errno));
+    struct stat status {};
+    if (::fstat(fd_, &status) != 0) {
+      const int error = errno;
+      ::close(fd_);
+      throwInputError(source_, "", std::string("cannot open: ") + std::strerror(error));
+    }
+    size_ = static_cast<std::uint64_t>(status.st_size);
+  }
+  ~CacheFile() { ::close(fd_); }
+  CacheFile(const CacheFile&) = delete;
+  CacheFile& operator=(const CacheFile&) = delete;
+
+  std::uint64_t size() const { return size_; }
+
+  /// Exactly `length` bytes at `offset`; InputError if the file fails or ends before them.
+  void read(std::uint64_t offset, std::size_t length, void* to) const {
+    auto* out = static_cast<char*>(to);
+    while (length > 0) {
+      const ::ssize_t got = ::pread(fd_, out, length, static_cast<::off_t>(offset));
+      if (got < 0) {
+        if (errno == EINTR) continue;
+        throwInputError(source_, "byte " + std::to_string(offset), std::string("cannot read: ") + std::strerror(errno));
+      }
+      if (got == 0)
+        throwInputError(source_, "byte " + std::to_string(offset), "truncated: the file ended while it was read");
+      out += got;
+      offset += static_cast<std::uint64_t>(got);
+      length -= static_cast<std::size_t>(got);
+    }
+  }
+
+  /// The header's bytes: the file's first kMaxHeaderBytes (all of a smaller file).
+  std::string head() const {
+    std::string bytes(static_cast<std::size_t>(std::min(size_, kMaxHeaderBytes)), '\0');
+    read(0, bytes.size(), bytes.data());
+    return bytes;
+  }
+
+ private:
+  std::string source_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+};
 
 std::int64_t mtimeNanoseconds(const struct stat& status) {
   return static_cast<std::int64_t>(status.st_mtim.tv_sec) * 1000000000 + status.st_mtim.tv_nsec;
@@ -391,71 +527,25 @@ void checkPreparedCacheFresh(const PreparedCacheHeader& header, const std::strin
 }
 
 PreparedCacheContents decodePreparedCache(std::string_view bytes, const std::string& source,
-                                          std::uint64_t memoryBudgetBytes, const MappedFile* mapping) {
+                                          std::uint64_t memoryBudgetBytes) {
   const ParsedHeader parsed = parseHeader(bytes, bytes.size(), source);
-  MemoryEstimate memory(memoryBudgetBytes, source);
-  for (const Section& s : parsed.sections) memory.add(s.bytes, kindName(s.kind), "the section");
-
-  // The padding before each section is zero as written: a flipped bit there is corruption too.
-  std::uint64_t previousEnd = parsed.headerBytes;
-  for (const Section& s : parsed.sections) {
-    const std::string_view padding = bytes.substr(previousEnd, s.offset - previousEnd);
-    if (padding.find_first_not_of('\0') != std::string_view::npos)
-      throwInputError(source, kindName(s.kind), "the padding before the section is not zero (the cache is corrupt)");
-    previousEnd = s.offset + s.bytes;
-  }
-
-  PreparedCacheContents contents;
-  contents.header = parsed.header;
-  mesh::HexMesh& mesh = contents.mesh;
-  for (const Section& s : parsed.sections) {
-    switch (s.kind) {
-      case SectionKind::Points: copySection(bytes, s, mesh.points, source); break;
-      case SectionKind::Cells: copySection(bytes, s, mesh.cells, source); break;
-      case SectionKind::NeighbourCells: copySection(bytes, s, contents.neighbourCells, source); break;
-      case SectionKind::NeighbourFaces: copySection(bytes, s, contents.neighbourFaces, source); break;
-      case SectionKind::PointArray: {
-        mesh::DataArray array;
-        array.name = s.name;
-        array.components = static_cast<int>(s.components);
-        copySection(bytes, s, array.values, source);
-        mesh.pointData.add(std::move(array));
-        break;
-      }
-    }
-    // Copied: the mapped pages go back, so the load holds the copies plus one section's pages.
-    if (mapping) mapping->release(bytes.substr(s.offset, s.bytes));
-  }
-  // Node ids index the points: one out of range would read outside them.
-  const auto nodes = static_cast<mesh::NodeId>(mesh.points.size());
-  std::atomic<std::size_t> firstBad{mesh.cells.size()};
-  parallelForChunks(mesh.cells.size(), std::size_t{1} << 16, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t c = begin; c < end; ++c)
-      for (const mesh::NodeId n : mesh.cells[c])
-        if (n >= nodes) {
-          std::size_t expected = firstBad.load();
-          while (c < expected && !firstBad.compare_exchange_weak(expected, c)) {
-          }
-          return;
-        }
-  });
-  if (firstBad.load() < mesh.cells.size())
-    throwInputError(source, "cells", "cell " + std::to_string(firstBad.load()) + " names a node past the " +
-                                         std::to_string(nodes) + " nodes");
-  return contents;
+  return decodeSections(
+      parsed, [&](std::uint64_t offset, std::size_t length, void* to) { std::memcpy(to, bytes.data() + offset, length); },
+      source, memoryBudgetBytes);
 }
 
 PreparedCacheContents readPreparedCache(const std::filesystem::path& path, const ReadLimits& limits) {
-  const MappedFile file(path);
-  const PreparedCacheHeader header = parsePreparedCacheHeader(file.bytes(), file.bytes().size(), path.string());
-  checkPreparedCacheFresh(header, path.string());
-  file.prefetch();
-  return decodePreparedCache(file.bytes(), path.string(), limits.memoryBudgetBytes, &file);
+  const CacheFile file(path);
+  const ParsedHeader parsed = parseHeader(file.head(), file.size(), path.string());
+  checkPreparedCacheFresh(parsed.header, path.string());
+  return decodeSections(
+      parsed, [&](std::uint64_t offset, std::size_t length, void* to) { file.read(offset, length, to); }, path.string(),
+      limits.memoryBudgetBytes);
 }
 
 PreparedCacheHeader readPreparedCacheHeader(const std::filesystem::path& path) {
-  const MappedFile file(path);
-  return parsePreparedCacheHeader(file.bytes(), file.bytes().size(), path.string());
+  const CacheFile file(path);
+  return parseHeader(file.head(), file.size(), path.string()).header;
 }
 
 }  // namespace vrf::io

@@ -72,6 +72,13 @@ class SerialFrameSource final : public FrameSource {
       io::PreparedCacheContents cache = io::readPreparedCache(path);
       mesh_ = std::move(cache.mesh);
       storedFaceTable_ = {std::move(cache.neighbourCells), std::move(cache.neighbourFaces)};
+      // The flake models take the stored J over (prepareField) rather than copying it out of the
+      // mesh; a scalar render may sample it as an array, so there it stays in the mesh.
+      if (scene_.model != VisualModel::Scalar && scene_.input.gradientArray == io::kCachedGradientName)
+        if (mesh::DataArray* gradient = mesh_.pointData.find(io::kCachedGradientName)) {
+          storedGradient_ = std::move(*gradient);
+          mesh_.pointData.remove(io::kCachedGradientName);
+        }
       source_ = path.string();
       if (mesh_.cells.empty()) throwInputError(source_, "cells", "the mesh has no cells to render");
       loaded_ = true;

@@ -66,7 +66,7 @@ void extractScalar(const mesh::HexMesh& mesh, const SceneDesc& scene, const std:
 }  // namespace
 
 PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source,
-                           const DistributedFieldContext* context) {
+                           const DistributedFieldContext* context, std::optional<mesh::DataArray> storedGradient) {
   PreparedField out;
   out.mesh = &mesh;
   if (context) {
@@ -99,7 +99,14 @@ PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, co
       options.velocityArray = scene.input.velocityArray;
       options.gradientArray = scene.input.gradientArray;
       out.velocity = &field::findVelocity(mesh, options);
-      out.gradient = field::computeVelocityGradient(mesh, options).gradient;
+      if (storedGradient) {
+        if (storedGradient->components != 9 || storedGradient->tuples() != mesh.nodeCount())
+          throw InternalError("prepareField: the stored gradient does not match the mesh");
+        out.gradient = std::move(*storedGradient);
+        out.gradient.name = std::string(field::kVelocityGradientName);
+      } else {
+        out.gradient = field::computeVelocityGradient(mesh, options).gradient;
+      }
       scales = orientation::measureScales(out.gradient, out.velocity,
                                           context ? context->trustedNodes : std::span<const std::uint8_t>{});
     }

@@ -392,7 +392,8 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       start = Clock::now();
       {
         PhaseProgress progress(showProgress, scene.model == VisualModel::Scalar ? "pipeline (scalar)" : "pipeline (gradient)");
-        field.emplace(prepareField(mesh, scene, frameSource->source(), frameSource->fieldContext()));
+        field.emplace(prepareField(mesh, scene, frameSource->source(), frameSource->fieldContext(),
+                                   frameSource->takeStoredGradient()));
         RenderParameters parameters = resolveParameters(scene, *field);
         checkWorkBudget(parameters, *field, scene.image.width, scene.image.height);
         frameSource->adaptParameters(parameters);

@@ -28,8 +28,6 @@ class AtomicOutputFile;
 
 namespace vrf::io {
 
-class MappedFile;
-
 /// The file's first eight bytes.
 inline constexpr std::string_view kPreparedCacheMagic = "VRFCACHE";
 /// The layout this vrf writes and reads; a cache of another version is refused (prepare again).
@@ -88,15 +86,15 @@ void checkPreparedCacheFresh(const PreparedCacheHeader& header, const std::strin
 
 /// Decodes the whole cache `bytes` (its header checked as by parsePreparedCacheHeader, freshness
 /// not): each section's CRC-32 checked while it is copied out, every cell's node ids checked
-/// against the node count, the memory budget checked before anything is allocated. With
-/// `mapping` (the MappedFile `bytes` views), each section's pages are handed back once copied.
+/// against the node count, the memory budget checked before anything is allocated.
 PreparedCacheContents decodePreparedCache(std::string_view bytes, const std::string& source,
-                                          std::uint64_t memoryBudgetBytes, const MappedFile* mapping = nullptr);
+                                          std::uint64_t memoryBudgetBytes);
 
-/// Maps `path`, parses the header, checks freshness, decodes: the render's way in.
+/// Opens `path`, parses the header, checks freshness, then decodes as decodePreparedCache does,
+/// reading each section with pread straight into its array: the render's way in.
 PreparedCacheContents readPreparedCache(const std::filesystem::path& path, const ReadLimits& limits = defaultReadLimits());
 
-/// Only the header of the cache at `path` (mapped; the sections are not read), for the checks a
+/// Only the header of the cache at `path` (the sections are not read), for the checks a
 /// render makes before it loads anything. Freshness is not checked here.
 PreparedCacheHeader readPreparedCacheHeader(const std::filesystem::path& path);
 

@@ -4,6 +4,7 @@
 /// scalar mode, plus the whole mesh's bounds and default step.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -45,8 +46,11 @@ struct DistributedFieldContext {
 
 /// Computes the gradient, calibrates the orientation model and extracts the scalar of the scene's
 /// model. `source` names the data in errors (missing arrays). With a context, the mesh is one
-/// rank's part and the data-dependent scales are global reductions.
+/// rank's part and the data-dependent scales are global reductions. A `storedGradient` (the
+/// nodal J a prepared cache holds, exactly what computing it gives) is taken over instead of
+/// computed or copied: a copy of 36 bytes per node is gigabytes of fresh pages to fault in.
 PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source,
-                           const DistributedFieldContext* context = nullptr);
+                           const DistributedFieldContext* context = nullptr,
+                           std::optional<mesh::DataArray> storedGradient = std::nullopt);
 
 }  // namespace vrf::render
