@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cerrno>
 #include <cstring>
 #include <functional>
@@ -190,6 +191,11 @@ std::string encodeHeader(const PreparedCacheHeader& header, const std::vector<Se
   body.text(header.gradientArray);
   body.u64(header.nodes);
   body.u64(header.cells);
+  body.u32(static_cast<std::uint32_t>(header.derivedValues.size()));
+  for (const auto& [name, value] : header.derivedValues) {
+    body.text(name);
+    body.u64(std::bit_cast<std::uint64_t>(value));
+  }
   body.u32(static_cast<std::uint32_t>(sections.size()));
   for (const Section& s : sections) {
     body.u32(static_cast<std::uint32_t>(s.kind));
@@ -258,6 +264,16 @@ ParsedHeader parseHeader(std::string_view bytes, std::uint64_t fileSize, const s
   h.cells = in.u64("cell count");
   if (h.nodes > mesh::kMaxNodes) in.fail("node count", std::to_string(h.nodes) + " nodes, more than a mesh may hold");
   if (h.cells > mesh::kMaxCells) in.fail("cell count", std::to_string(h.cells) + " cells, more than a mesh may hold");
+  const std::uint32_t derivedCount = in.u32("derived value count");
+  if (derivedCount > body.size()) in.fail("derived values", "declares " + std::to_string(derivedCount) + " values");
+  for (std::uint32_t i = 0; i < derivedCount; ++i) {
+    std::string name = in.text("derived value name");
+    const double value = std::bit_cast<double>(in.u64("derived value"));
+    if (name.empty()) in.fail("derived value " + std::to_string(i), "a value without a name");
+    for (const auto& [seen, _] : h.derivedValues)
+      if (seen == name) in.fail("derived value '" + name + "'", "appears twice");
+    h.derivedValues.emplace_back(std::move(name), value);
+  }
   const std::uint32_t sectionCount = in.u32("section count");
   if (sectionCount > body.size()) in.fail("sections", "declares " + std::to_string(sectionCount) + " sections");
   std::array<int, 6> seen{};

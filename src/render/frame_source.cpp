@@ -15,6 +15,7 @@
 #include "vrf/parallel/binary_swap.h"
 #include "vrf/parallel/collective_failure.h"
 #include "vrf/parallel/compositing.h"
+#include "vrf/render/prepared_cache.h"
 #include "vrf/render/render_margins.h"
 #include "vrf/render/scene_arrays.h"
 #include "vrf/render/scene_input.h"
@@ -74,9 +75,10 @@ class SerialFrameSource final : public FrameSource {
       storedFaceTable_ = {std::move(cache.neighbourCells), std::move(cache.neighbourFaces)};
       // The flake models take the stored J over (prepareField) rather than copying it out of the
       // mesh; a scalar render may sample it as an array, so there it stays in the mesh.
+      storedPreparation_ = storedFieldPreparation(cache.header);
       if (scene_.model != VisualModel::Scalar && scene_.input.gradientArray == io::kCachedGradientName)
         if (mesh::DataArray* gradient = mesh_.pointData.find(io::kCachedGradientName)) {
-          storedGradient_ = std::move(*gradient);
+          storedPreparation_.gradient = std::move(*gradient);
           mesh_.pointData.remove(io::kCachedGradientName);
         }
       source_ = path.string();

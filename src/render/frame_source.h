@@ -41,9 +41,9 @@ class FrameSource {
     std::vector<std::uint8_t> neighbourFaces;
   };
   StoredFaceTable takeStoredFaceTable() { return std::exchange(storedFaceTable_, {}); }
-  /// The nodal velocity gradient that came with the mesh (a prepared cache, flake models), for
-  /// prepareField to take over; nullopt otherwise. Handed over once.
-  std::optional<mesh::DataArray> takeStoredGradient() { return std::exchange(storedGradient_, std::nullopt); }
+  /// What a prepared cache holds of preparing the field (its gradient for the flake models, the
+  /// bounds, default step and scales), for prepareField to take; empty otherwise. Handed over once.
+  StoredFieldPreparation takeStoredPreparation() { return std::exchange(storedPreparation_, {}); }
   /// Cells of the whole mesh (over all ranks).
   virtual std::size_t globalCells() const = 0;
   /// For prepareField: null in one process.
@@ -71,7 +71,7 @@ class FrameSource {
   mesh::HexMesh mesh_;
   std::string source_;
   StoredFaceTable storedFaceTable_;
-  std::optional<mesh::DataArray> storedGradient_;
+  StoredFieldPreparation storedPreparation_;
 };
 
 /// The frame source for one process (`communicator` null) or for this rank of `communicator`.

@@ -1,6 +1,7 @@
 #include "vrf/render/prepared_cache.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 
@@ -13,6 +14,8 @@
 #include "vrf/io/mesh_reader.h"
 #include "vrf/io/prepared_cache.h"
 #include "vrf/io/time_series.h"
+#include "vrf/mesh/cell_statistics.h"
+#include "vrf/orientation/orientation_model.h"
 #include "vrf/render/phase_progress.h"
 #include "vrf/render/scene_arrays.h"
 #include "vrf/render/scene_input.h"
@@ -27,6 +30,20 @@ double secondsSince(Clock::time_point start) { return std::chrono::duration<doub
 
 bool holds(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// Names of the derived values in the header (io::PreparedCacheHeader::derivedValues).
+constexpr std::array<const char*, 3> kBoundsLower{"bounds.lower.x", "bounds.lower.y", "bounds.lower.z"};
+constexpr std::array<const char*, 3> kBoundsUpper{"bounds.upper.x", "bounds.upper.y", "bounds.upper.z"};
+constexpr const char* kDefaultStep = "default_step";
+constexpr const char* kScaleU = "scales.u_max";
+constexpr const char* kScaleN = "scales.n_max";
+constexpr const char* kScaleS = "scales.s_max";
+
+std::optional<double> derivedValue(const io::PreparedCacheHeader& header, std::string_view name) {
+  for (const auto& [key, value] : header.derivedValues)
+    if (key == name) return value;
+  return std::nullopt;
 }
 
 }  // namespace
@@ -99,6 +116,10 @@ PrepareReport prepareCache(const SceneDesc& scene, const fs::path& sceneDirector
       mesh::DataArray gradient = field::computeVelocityGradient(mesh, options).gradient;
       gradient.name = std::string(io::kCachedGradientName);
       header.velocityArray = velocity->name;
+      // The scales as prepareField measures them on the same arrays (the name plays no part).
+      const orientation::ReferenceScales scales = orientation::measureScales(gradient, velocity);
+      header.derivedValues.insert(header.derivedValues.end(),
+                                  {{kScaleU, scales.uMax}, {kScaleN, scales.nMax}, {kScaleS, scales.sMax}});
       contents.mesh.pointData.add(*velocity);
       contents.mesh.pointData.add(std::move(gradient));
     }
@@ -115,6 +136,13 @@ PrepareReport prepareCache(const SceneDesc& scene, const fs::path& sceneDirector
     const auto start = Clock::now();
     PhaseProgress progress(!quiet, "face topology");
     const accel::FaceTopology topology(mesh);
+    // The bounds and default step as prepareField computes them on the same mesh.
+    const Bounds3f bounds = mesh.bounds();
+    for (int axis = 0; axis < 3; ++axis) {
+      header.derivedValues.emplace_back(kBoundsLower[static_cast<std::size_t>(axis)], double{bounds.lower[axis]});
+      header.derivedValues.emplace_back(kBoundsUpper[static_cast<std::size_t>(axis)], double{bounds.upper[axis]});
+    }
+    header.derivedValues.emplace_back(kDefaultStep, mesh::measureCells(mesh).defaultStep());
     contents.neighbourCells.assign(topology.neighbourCells().begin(), topology.neighbourCells().end());
     contents.neighbourFaces.assign(topology.neighbourFaces().begin(), topology.neighbourFaces().end());
     report.topology = secondsSince(start);
@@ -175,6 +203,29 @@ bool adaptSceneToPreparedCache(SceneDesc& scene, const fs::path& sceneDirectory,
   if (holds(header.pointArrays, std::string(io::kCachedGradientName)))
     scene.input.gradientArray = std::string(io::kCachedGradientName);
   return true;
+}
+
+StoredFieldPreparation storedFieldPreparation(const io::PreparedCacheHeader& header) {
+  StoredFieldPreparation stored;
+  Bounds3f bounds;
+  bool haveBounds = true;
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const std::optional<double> lower = derivedValue(header, kBoundsLower[axis]);
+    const std::optional<double> upper = derivedValue(header, kBoundsUpper[axis]);
+    haveBounds = haveBounds && lower && upper;
+    if (lower && upper) {
+      // Stored from floats: the conversion back is exact.
+      bounds.lower[static_cast<Eigen::Index>(axis)] = static_cast<float>(*lower);
+      bounds.upper[static_cast<Eigen::Index>(axis)] = static_cast<float>(*upper);
+    }
+  }
+  if (haveBounds) stored.bounds = bounds;
+  stored.defaultStep = derivedValue(header, kDefaultStep);
+  const std::optional<double> u = derivedValue(header, kScaleU), n = derivedValue(header, kScaleN),
+                              s = derivedValue(header, kScaleS);
+  if (u && n && s && holds(header.pointArrays, std::string(io::kCachedGradientName)))
+    stored.scales = orientation::ReferenceScales{*u, *n, *s};
+  return stored;
 }
 
 }  // namespace vrf::render

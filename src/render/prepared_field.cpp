@@ -66,7 +66,7 @@ void extractScalar(const mesh::HexMesh& mesh, const SceneDesc& scene, const std:
 }  // namespace
 
 PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source,
-                           const DistributedFieldContext* context, std::optional<mesh::DataArray> storedGradient) {
+                           const DistributedFieldContext* context, StoredFieldPreparation stored) {
   PreparedField out;
   out.mesh = &mesh;
   if (context) {
@@ -75,9 +75,8 @@ PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, co
     out.bounds = context->bounds;
     out.defaultStep = context->defaultStep;
   } else {
-    const mesh::CellStatistics statistics = mesh::measureCells(mesh);
-    out.bounds = mesh.bounds();
-    out.defaultStep = statistics.defaultStep();
+    out.bounds = stored.bounds ? *stored.bounds : mesh.bounds();
+    out.defaultStep = stored.defaultStep ? *stored.defaultStep : mesh::measureCells(mesh).defaultStep();
   }
   orientation::OrientationConfig config;
   config.method = scene.model == VisualModel::Eigen ? orientation::Method::Eigen : orientation::Method::Tensor;
@@ -99,16 +98,18 @@ PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, co
       options.velocityArray = scene.input.velocityArray;
       options.gradientArray = scene.input.gradientArray;
       out.velocity = &field::findVelocity(mesh, options);
-      if (storedGradient) {
-        if (storedGradient->components != 9 || storedGradient->tuples() != mesh.nodeCount())
+      if (stored.gradient) {
+        if (stored.gradient->components != 9 || stored.gradient->tuples() != mesh.nodeCount())
           throw InternalError("prepareField: the stored gradient does not match the mesh");
-        out.gradient = std::move(*storedGradient);
+        out.gradient = std::move(*stored.gradient);
         out.gradient.name = std::string(field::kVelocityGradientName);
       } else {
         out.gradient = field::computeVelocityGradient(mesh, options).gradient;
       }
-      scales = orientation::measureScales(out.gradient, out.velocity,
-                                          context ? context->trustedNodes : std::span<const std::uint8_t>{});
+      scales = stored.gradient && stored.scales
+                   ? *stored.scales
+                   : orientation::measureScales(out.gradient, out.velocity,
+                                                context ? context->trustedNodes : std::span<const std::uint8_t>{});
     }
   } catch (...) {
     if (!context) throw;

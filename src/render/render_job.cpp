@@ -393,7 +393,7 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
       {
         PhaseProgress progress(showProgress, scene.model == VisualModel::Scalar ? "pipeline (scalar)" : "pipeline (gradient)");
         field.emplace(prepareField(mesh, scene, frameSource->source(), frameSource->fieldContext(),
-                                   frameSource->takeStoredGradient()));
+                                   frameSource->takeStoredPreparation()));
         RenderParameters parameters = resolveParameters(scene, *field);
         checkWorkBudget(parameters, *field, scene.image.width, scene.image.height);
         frameSource->adaptParameters(parameters);

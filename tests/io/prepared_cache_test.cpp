@@ -2,6 +2,7 @@
 // and a truncated, corrupt or stale cache is refused with a one-line InputError, never a crash.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -43,6 +44,8 @@ io::PreparedCacheContents tinyContents(const fs::path& sourceFile) {
   contents.neighbourFaces.assign(topology.neighbourFaces().begin(), topology.neighbourFaces().end());
   contents.header.vrfVersion = VRF_VERSION_STRING;
   contents.header.velocityArray = "U";
+  // Negative zero and a denormal: the values must come back bit for bit.
+  contents.header.derivedValues = {{"default_step", 0.125}, {"scales.u_max", -0.0}, {"scales.s_max", 4.9e-324}};
   contents.header.sources.push_back(io::stampSourceFile(sourceFile));
   return contents;
 }
@@ -80,6 +83,12 @@ TEST_F(PreparedCacheFile, ReadsBackWhatWasWritten) {
   EXPECT_TRUE(back.header.hasFaceTopology);
   EXPECT_EQ(back.header.velocityArray, "U");
   EXPECT_EQ(back.header.vrfVersion, VRF_VERSION_STRING);
+  ASSERT_EQ(back.header.derivedValues.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back.header.derivedValues[i].first, contents_.header.derivedValues[i].first);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(back.header.derivedValues[i].second),
+              std::bit_cast<std::uint64_t>(contents_.header.derivedValues[i].second));
+  }
   ASSERT_EQ(back.header.sources.size(), 1u);
   EXPECT_EQ(back.header.sources[0].size, 13u);  // "a source mesh"
   EXPECT_EQ(back.header.sources[0].path, fs::absolute(source_).lexically_normal().string());
@@ -150,9 +159,18 @@ TEST_F(PreparedCacheFile, NotACacheAndOtherVersionsAreRefused) {
   EXPECT_EQ(inputErrorOf([&] { (void)io::decodePreparedCache("<?xml version=\"1.0\"?>", "x.vrfcache", kBudget); }),
             "x.vrfcache: header: not a vrf prepared-data cache (no VRFCACHE magic)");
   std::string other = bytes_;
-  other[8] = 2;
+  // A cache of the first layout (before the derived values) is refused, not misread.
+  other[8] = 1;
   EXPECT_EQ(inputErrorOf([&] { (void)io::decodePreparedCache(other, "x.vrfcache", kBudget); }),
-            "x.vrfcache: header: cache format version 2; this vrf reads version 1 (run vrf prepare again)");
+            "x.vrfcache: header: cache format version 1; this vrf reads version 2 (run vrf prepare again)");
+}
+
+TEST_F(PreparedCacheFile, ADerivedValueNamedTwiceIsRefused) {
+  io::PreparedCacheContents twice = tinyContents(source_);
+  twice.header.derivedValues.emplace_back("default_step", 0.5);
+  const std::string written = writeCache(twice, dir_ / "twice.vrfcache");
+  EXPECT_EQ(inputErrorOf([&] { (void)io::decodePreparedCache(written, "twice.vrfcache", kBudget); }),
+            "twice.vrfcache: header: derived value 'default_step': appears twice");
 }
 
 TEST_F(PreparedCacheFile, TheMemoryBudgetIsCheckedBeforeAllocating) {

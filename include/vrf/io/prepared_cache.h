@@ -17,6 +17,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "vrf/io/read_limits.h"
@@ -31,7 +32,7 @@ namespace vrf::io {
 /// The file's first eight bytes.
 inline constexpr std::string_view kPreparedCacheMagic = "VRFCACHE";
 /// The layout this vrf writes and reads; a cache of another version is refused (prepare again).
-inline constexpr std::uint32_t kPreparedCacheFormatVersion = 1;
+inline constexpr std::uint32_t kPreparedCacheFormatVersion = 2;
 /// Point array under which the cache stores the prepared velocity gradient (9 components, the
 /// render's J exactly), a name no file's own array is expected to take.
 inline constexpr std::string_view kCachedGradientName = "vrf_cache_velocity_gradient";
@@ -60,6 +61,11 @@ struct PreparedCacheHeader {
   bool hasFaceTopology = false;
   /// Names of the stored point arrays (velocity, kCachedGradientName, ...), in file order.
   std::vector<std::string> pointArrays;
+  /// Numbers a render derives from the stored data before its first ray (the bounds, the default
+  /// step, the calibration scales), by name, exactly as computed when the cache was prepared, so
+  /// that a render takes them instead of passing over the data again. Which names exist is the
+  /// render's business (render/prepared_cache.h); the header CRC covers them like the rest.
+  std::vector<std::pair<std::string, double>> derivedValues;
 };
 
 /// Everything a cache holds, in memory.

@@ -14,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "vrf/io/prepared_cache.h"
 #include "vrf/mesh/mesh_validation.h"
+#include "vrf/render/prepared_field.h"
 #include "vrf/render/scene.h"
 
 namespace vrf::render {
@@ -40,5 +42,10 @@ PrepareReport prepareCache(const SceneDesc& scene, const std::filesystem::path& 
 /// input.gradient_array), so that preparing the field takes them as they are. Returns whether
 /// the input is a cache.
 bool adaptSceneToPreparedCache(SceneDesc& scene, const std::filesystem::path& sceneDirectory, int ranks);
+
+/// The header's derived values as prepareField takes them (the gradient aside, which is an
+/// array): the bounds and default step, and the scales when the cache holds the gradient. A
+/// value the header lacks stays unset, so prepareField computes it.
+StoredFieldPreparation storedFieldPreparation(const io::PreparedCacheHeader& header);
 
 }  // namespace vrf::render

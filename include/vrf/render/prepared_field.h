@@ -44,13 +44,22 @@ struct DistributedFieldContext {
   double defaultStep = 1.0;
 };
 
+/// What a prepared cache holds of prepareField's work on its data, exactly as prepareField
+/// computes it from the same data (render/prepared_cache.h): taken over instead of computed again.
+struct StoredFieldPreparation {
+  /// The nodal J (9 components): taken over rather than copied out of the mesh, since a copy
+  /// of 36 bytes per node is gigabytes of fresh pages to fault in.
+  std::optional<mesh::DataArray> gradient;
+  std::optional<Bounds3f> bounds;                      ///< mesh.bounds().
+  std::optional<double> defaultStep;                   ///< measureCells(mesh).defaultStep().
+  std::optional<orientation::ReferenceScales> scales;  ///< measureScales(gradient, velocity); with `gradient` only.
+};
+
 /// Computes the gradient, calibrates the orientation model and extracts the scalar of the scene's
 /// model. `source` names the data in errors (missing arrays). With a context, the mesh is one
-/// rank's part and the data-dependent scales are global reductions. A `storedGradient` (the
-/// nodal J a prepared cache holds, exactly what computing it gives) is taken over instead of
-/// computed or copied: a copy of 36 bytes per node is gigabytes of fresh pages to fault in.
+/// rank's part and the data-dependent scales are global reductions. What `stored` holds (one
+/// process only) is taken instead of computed.
 PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, const std::string& source,
-                           const DistributedFieldContext* context = nullptr,
-                           std::optional<mesh::DataArray> storedGradient = std::nullopt);
+                           const DistributedFieldContext* context = nullptr, StoredFieldPreparation stored = {});
 
 }  // namespace vrf::render
