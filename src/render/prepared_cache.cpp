@@ -139,8 +139,8 @@ PrepareReport prepareCache(const SceneDesc& scene, const fs::path& sceneDirector
     // The bounds and default step as prepareField computes them on the same mesh.
     const Bounds3f bounds = mesh.bounds();
     for (int axis = 0; axis < 3; ++axis) {
-      header.derivedValues.emplace_back(kBoundsLower[static_cast<std::size_t>(axis)], double{bounds.lower[axis]});
-      header.derivedValues.emplace_back(kBoundsUpper[static_cast<std::size_t>(axis)], double{bounds.upper[axis]});
+      header.derivedValues.emplace_back(kBoundsLower[static_cast<std::size_t>(axis)], static_cast<double>(bounds.lower[axis]));
+      header.derivedValues.emplace_back(kBoundsUpper[static_cast<std::size_t>(axis)], static_cast<double>(bounds.upper[axis]));
     }
     header.derivedValues.emplace_back(kDefaultStep, mesh::measureCells(mesh).defaultStep());
     contents.neighbourCells.assign(topology.neighbourCells().begin(), topology.neighbourCells().end());
