@@ -17,6 +17,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "vrf/io/read_limits.h"
@@ -28,12 +29,10 @@ class AtomicOutputFile;
 
 namespace vrf::io {
 
-class MappedFile;
-
 /// The file's first eight bytes.
 inline constexpr std::string_view kPreparedCacheMagic = "VRFCACHE";
 /// The layout this vrf writes and reads; a cache of another version is refused (prepare again).
-inline constexpr std::uint32_t kPreparedCacheFormatVersion = 1;
+inline constexpr std::uint32_t kPreparedCacheFormatVersion = 2;
 /// Point array under which the cache stores the prepared velocity gradient (9 components, the
 /// render's J exactly), a name no file's own array is expected to take.
 inline constexpr std::string_view kCachedGradientName = "vrf_cache_velocity_gradient";
@@ -62,6 +61,11 @@ struct PreparedCacheHeader {
   bool hasFaceTopology = false;
   /// Names of the stored point arrays (velocity, kCachedGradientName, ...), in file order.
   std::vector<std::string> pointArrays;
+  /// Numbers a render derives from the stored data before its first ray (the bounds, the default
+  /// step, the calibration scales), by name, exactly as computed when the cache was prepared, so
+  /// that a render takes them instead of passing over the data again. Which names exist is the
+  /// render's business (render/prepared_cache.h); the header CRC covers them like the rest.
+  std::vector<std::pair<std::string, double>> derivedValues;
 };
 
 /// Everything a cache holds, in memory.
@@ -88,15 +92,15 @@ void checkPreparedCacheFresh(const PreparedCacheHeader& header, const std::strin
 
 /// Decodes the whole cache `bytes` (its header checked as by parsePreparedCacheHeader, freshness
 /// not): each section's CRC-32 checked while it is copied out, every cell's node ids checked
-/// against the node count, the memory budget checked before anything is allocated. With
-/// `mapping` (the MappedFile `bytes` views), each section's pages are handed back once copied.
+/// against the node count, the memory budget checked before anything is allocated.
 PreparedCacheContents decodePreparedCache(std::string_view bytes, const std::string& source,
-                                          std::uint64_t memoryBudgetBytes, const MappedFile* mapping = nullptr);
+                                          std::uint64_t memoryBudgetBytes);
 
-/// Maps `path`, parses the header, checks freshness, decodes: the render's way in.
+/// Opens `path`, parses the header, checks freshness, then decodes as decodePreparedCache does,
+/// reading each section with pread straight into its array: the render's way in.
 PreparedCacheContents readPreparedCache(const std::filesystem::path& path, const ReadLimits& limits = defaultReadLimits());
 
-/// Only the header of the cache at `path` (mapped; the sections are not read), for the checks a
+/// Only the header of the cache at `path` (the sections are not read), for the checks a
 /// render makes before it loads anything. Freshness is not checked here.
 PreparedCacheHeader readPreparedCacheHeader(const std::filesystem::path& path);
 
