@@ -68,7 +68,7 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   const double lastUsefulT = ownedEnd + p.step;
   integrateRay(
       traversal_, ray, SampleLattice(p.step, latticeOffset), lastUsefulT, segments,
-      [&](const accel::CellInterval& interval) { sampler.load(mesh.cells[interval.cell], interval.tIn, interval.tOut); },
+      [&](const accel::CellInterval& interval) { sampler.load(mesh.cells[interval.cell], interval); },
       [&](double t) {
         // A sample another rank evaluates still bounds this rank's neighbouring segments.
         if (!owned(t)) return segments.pass(t);
