@@ -48,12 +48,14 @@ inline OrientationState tensorState(const Mat3d& j, const Vec3d& u, const Tensor
   return OrientationState::oriented(n * (1.0 / std::sqrt(n2)), c, FlakeCase::Case1);
 }
 
-/// tensorState for the renderer's float sample path: J (row-major, 9 floats) and u (3 floats) as
-/// interpolated from the float node data, the normal formed in float (the data carry no more than
-/// float precision) and only the result widened. One square root for |u| and one for |n|.
-inline OrientationState tensorStateFromFloats(const float* j, const float* u, const TensorParams& p) {
+/// The tensor method's ORIENTED(n, c) from float data, for the renderer's float sample path: J
+/// (row-major, 9 floats) and u (3 floats) as interpolated from the float node data, the normal
+/// formed in float (the data carry no more than float precision). One square root for |u| and one
+/// for |n|. False where the state is ISO (no flow, or a normal of zero length).
+inline bool tensorNormalFromFloats(const float* j, const float* u, const TensorParams& p, Vec3f& normal,
+                                   double& confidence) {
   const float speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-  if (!(static_cast<double>(speed) > p.epsU * p.uRef) || !(speed > 0.0f)) return OrientationState::iso();
+  if (!(static_cast<double>(speed) > p.epsU * p.uRef) || !(speed > 0.0f)) return false;
   const float inverseSpeed = 1.0f / speed;
   const float h0 = u[0] * inverseSpeed, h1 = u[1] * inverseSpeed, h2 = u[2] * inverseSpeed;
   // 2 D u^ = (J + J^T) u^, row by row.
@@ -63,10 +65,19 @@ inline OrientationState tensorStateFromFloats(const float* j, const float* u, co
   const float along = h0 * d0 + h1 * d1 + h2 * d2;
   const float n0 = d0 - along * h0, n1 = d1 - along * h1, n2 = d2 - along * h2;
   const double squared = static_cast<double>(n0 * n0 + n1 * n1 + n2 * n2);
-  if (!(squared > 0.0)) return OrientationState::iso();
-  const double c = squared / (squared + p.s0 * p.s0);
-  const double scale = 1.0 / std::sqrt(squared);
-  return OrientationState::oriented(Vec3d(n0, n1, n2) * scale, c, FlakeCase::Case1);
+  if (!(squared > 0.0)) return false;
+  confidence = squared / (squared + p.s0 * p.s0);
+  const auto scale = static_cast<float>(1.0 / std::sqrt(squared));
+  normal = Vec3f(n0 * scale, n1 * scale, n2 * scale);
+  return true;
+}
+
+/// tensorState for the renderer's float sample path (tensorNormalFromFloats, widened).
+inline OrientationState tensorStateFromFloats(const float* j, const float* u, const TensorParams& p) {
+  Vec3f normal;
+  double confidence = 0.0;
+  if (!tensorNormalFromFloats(j, u, p, normal, confidence)) return OrientationState::iso();
+  return OrientationState::oriented(normal.cast<double>(), confidence, FlakeCase::Case1);
 }
 
 }  // namespace vrf::orientation

@@ -242,7 +242,11 @@ class CellSampler {
       alignas(16) float sums[12];
       interpolateFlake(flakeBlock_, w, sums);
       if (tensor_) {
-        o = shader_.shade(orientation::tensorStateFromFloats(sums, sums + 9, field_.orientation.tensor));
+        Vec3f normal;
+        double confidence = 0.0;
+        o = orientation::tensorNormalFromFloats(sums, sums + 9, field_.orientation.tensor, normal, confidence)
+                ? shader_.shadeOriented(normal, confidence)
+                : shader_.shade(orientation::OrientationState::iso());
       } else {
         Mat3d j;
         j << sums[0], sums[1], sums[2], sums[3], sums[4], sums[5], sums[6], sums[7], sums[8];

@@ -27,7 +27,32 @@ class SampleShader {
         glossyDirection_(parameters.model == VisualModel::Eigen &&
                                  parameters.eigenDirection == orientation::ReferenceDirection::Light
                              ? l_
-                             : h_) {}
+                             : h_),
+        viewFloat_(v_.cast<float>()),
+        lightFloat_(l_.cast<float>()),
+        glossyFloat_(glossyDirection_.cast<float>()),
+        ambientColor_(parameters.albedo * parameters.ambient),
+        tint_(parameters.albedo * parameters.lightIntensity) {}
+
+  /// shade(OrientationState::oriented(normal, confidence)) for a unit normal in float, as the
+  /// tensor method's float path gives it: the normal's facings are formed in float (the normal
+  /// carries no more), the rest as shade() does, without building the state.
+  SampleOptics shadeOriented(const Vec3f& normal, double confidence) const {
+    if (p_.preset == Preset::Paper2012)
+      return shade(orientation::OrientationState::oriented(normal.cast<double>(), confidence));
+    const double iso = 1.0 - confidence;
+    const double facingView = confidence * std::abs(static_cast<double>(normal.dot(viewFloat_))) + iso * 0.5;
+    SampleOptics o;
+    o.sigma = p_.sigma0 * facingView;
+    const double diffuse =
+        p_.diffuse *
+        (headlight_ ? facingView : confidence * std::abs(static_cast<double>(normal.dot(lightFloat_))) + iso * 0.5);
+    double glossy = iso * p_.lobe.isoValue;
+    if (confidence != 0.0)
+      glossy += confidence * orientation::lobePower(std::abs(static_cast<double>(normal.dot(glossyFloat_))), p_.lobe);
+    o.color = ambientColor_ + tint_ * (diffuse + p_.specular * glossy);
+    return o;
+  }
 
   SampleOptics shade(const orientation::OrientationState& s) const {
     SampleOptics o;
@@ -60,6 +85,8 @@ class SampleShader {
   Vec3d l_;  ///< Toward the light.
   Vec3d h_;  ///< Half vector of l and v.
   Vec3d glossyDirection_;
+  Vec3f viewFloat_, lightFloat_, glossyFloat_;  ///< The same directions in float, for shadeOriented.
+  Vec3d ambientColor_, tint_;
 };
 
 }  // namespace vrf::render
