@@ -38,6 +38,12 @@ vrf_add_module(io DEPS vrf::mesh PRIVATE_DEPS vrf::json pugixml::pugixml ZLIB::Z
 vrf_add_module(gen DEPS vrf::io)
 vrf_add_module(image DEPS vrf::core PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG TIFF::TIFF)
 vrf_add_module(field DEPS vrf::mesh)
+# The nodal gradient's AVX2 kernel: its own translation unit, without FMA and without contraction
+# (bitwise the portable code's sums), called only where the CPU has AVX2 (field/gradient.cpp).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/field/gradient_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+  target_compile_definitions(vrf_field PRIVATE VRF_GRADIENT_KERNEL_AVX2=1)
+endif()
 vrf_add_module(orientation DEPS vrf::field PRIVATE_DEPS GSL::gsl)
 vrf_add_module(accel DEPS vrf::mesh PRIVATE_DEPS embree)
 # The watertight edge functions rely on exact, uncontracted arithmetic (no FMA contraction).

@@ -4,6 +4,8 @@
 #include <atomic>
 #include <bit>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <span>
@@ -11,12 +13,23 @@
 #include <vector>
 
 #include "vrf/core/error.h"
+#include "vrf/core/huge_pages.h"
 #include "vrf/core/parallel.h"
 #include "vrf/field/hex_shape.h"
 #include "vrf/field/velocity_array.h"
+#include "gradient_kernel.h"
 
 namespace vrf::field {
 namespace {
+
+/// Resizes `values` to `count`, in huge pages when it is still empty (its first, largest fill).
+template <typename T>
+void resizeOnce(std::vector<T>& values, std::size_t count) {
+  if (values.empty())
+    resizeInHugePages(values, count);
+  else
+    values.resize(count);
+}
 
 /// The corners of all cells, grouped by node: a corner is cell * 8 + k (node hex[k] of the cell),
 /// so a node's corners sorted ascending are its cells in ascending order and, within a cell, its
@@ -36,13 +49,15 @@ class CornerSlab {
   /// the storage of an earlier fill (fresh pages cost more than writing them).
   void fill(const mesh::HexMesh& mesh, std::size_t first, std::span<const CornerId> degrees, std::size_t cellBegin,
             std::size_t cellEnd) {
-    ends_.resize(degrees.size());
+    // The first fill allocates in huge pages (fresh pages are slow to fault in on a VM); later
+    // fills reuse that storage.
+    resizeOnce(ends_, degrees.size());
     CornerId total = 0;  // At most all corners, which CornerId counts.
     for (std::size_t i = 0; i < degrees.size(); ++i) {
       ends_[i] = total;  // The start of row i; the fill below advances it to the row's end.
       total += degrees[i];
     }
-    corners_.resize(total);
+    resizeOnce(corners_, total);
     // One serial pass in cell order writes every row already sorted (no per-row sort) and needs
     // no atomics: a few instructions per corner, against some 180 for its gradient.
     const std::size_t count = degrees.size();
@@ -54,6 +69,10 @@ class CornerSlab {
       }
     }
   }
+
+  /// The row ends and the corners, as gradient_kernel.h reads them.
+  const CornerId* ends() const { return ends_.data(); }
+  const CornerId* cornerData() const { return corners_.data(); }
 
   /// Corners of the slab's node i, ascending.
   std::span<const CornerId> corners(std::size_t i) const {
@@ -79,9 +98,9 @@ struct NodeCounts {
   std::vector<std::size_t> blockEndCell;
 
   explicit NodeCounts(const mesh::HexMesh& mesh)
-      : degrees(mesh.nodeCount(), 0),
-        blockFirstCell((mesh.nodeCount() + kNodeBlock - 1) / kNodeBlock, mesh.cellCount()),
+      : blockFirstCell((mesh.nodeCount() + kNodeBlock - 1) / kNodeBlock, mesh.cellCount()),
         blockEndCell(blockFirstCell.size(), 0) {
+    resizeInHugePages(degrees, mesh.nodeCount());
     for (std::size_t c = 0; c < mesh.cellCount(); ++c)
       for (const mesh::NodeId n : mesh.cells[c]) {
         ++degrees[n];
@@ -204,7 +223,13 @@ bool nodeGradient(const mesh::HexMesh& mesh, const float* velocity, std::size_t 
 
 template <typename CornerId>
 std::uint64_t gradientBySlabs(const mesh::HexMesh& mesh, const mesh::DataArray& velocity, std::size_t grain,
-                              std::uint64_t cornersPerSlab, float* gradient) {
+                              std::uint64_t cornersPerSlab, bool avx2, float* gradient) {
+  static_assert(sizeof(mesh::Hex) == 8 * sizeof(std::uint32_t) && sizeof(Vec3f) == 3 * sizeof(float),
+                "the AVX2 kernel reads cells as 8 uint32 and points as 3 floats");
+  [[maybe_unused]] const gradient_kernel::GradientInputs inputs{reinterpret_cast<const float*>(mesh.points.data()),
+                                               velocity.values.data(),
+                                               reinterpret_cast<const std::uint32_t*>(mesh.cells.data()),
+                                               &kHexEdgeNeighbour, &kCornerParity};
   const NodeCounts<CornerId> counts(mesh);
   const std::vector<CornerId>& degrees = counts.degrees;
   const std::uint64_t totalCorners = std::uint64_t{8} * mesh.cellCount();
@@ -240,6 +265,13 @@ std::uint64_t gradientBySlabs(const mesh::HexMesh& mesh, const mesh::DataArray& 
       const std::size_t begin = first + (task - 1) * grain;
       const std::size_t end = std::min(begin + grain, last);
       std::uint64_t without = 0;
+#if defined(VRF_GRADIENT_KERNEL_AVX2)
+      if (avx2) {
+        without = gradient_kernel::nodeGradientsAvx2(inputs, slab.ends(), slab.cornerData(), first, begin, end, gradient);
+        missing.fetch_add(without, std::memory_order_relaxed);
+        return;
+      }
+#endif
       std::array<double, 9> j;
       for (std::size_t n = begin; n < end; ++n) {
         if (!nodeGradient(mesh, velocity.values.data(), n, slab.corners(n - first), j)) {
@@ -286,19 +318,34 @@ const mesh::DataArray& findVelocity(const mesh::HexMesh& mesh, const GradientOpt
   return *velocity;
 }
 
+bool gradientAvx2Available() {
+#if defined(VRF_GRADIENT_KERNEL_AVX2)
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+
 GradientResult computeNodalGradient(const mesh::HexMesh& mesh, const mesh::DataArray& velocity, std::size_t grain,
-                                    std::uint64_t cornersPerSlab) {
+                                    std::uint64_t cornersPerSlab, GradientKernel kernel) {
   checkNodalArray(mesh, velocity, 3, "mesh");
   GradientResult result;
   result.gradient.name = std::string(kVelocityGradientName);
   result.gradient.components = 9;
-  result.gradient.values.assign(mesh.nodeCount() * 9, 0.0f);
+  // Zero: a node without a valid corner keeps J = 0. In huge pages: at 10^7 nodes this is the
+  // pipeline's largest fresh allocation, and 4 KiB page faults cost seconds on a VM.
+  resizeInHugePages(result.gradient.values, mesh.nodeCount() * 9);
+  if (kernel == GradientKernel::Auto) {
+    const char* forced = std::getenv("VRF_GRADIENT_KERNEL");
+    kernel = forced != nullptr && std::strcmp(forced, "portable") == 0 ? GradientKernel::Portable : GradientKernel::Avx2;
+  }
+  const bool avx2 = kernel == GradientKernel::Avx2 && gradientAvx2Available();
   // 32-bit corner ids (and row ends) while all corners can be counted in 32 bits (below 2^29
   // cells), else 64-bit.
   const bool narrow = mesh.cellCount() < (std::size_t{std::numeric_limits<std::uint32_t>::max()} + 1) / 8;
   result.nodesWithoutValidCorner =
-      narrow ? gradientBySlabs<std::uint32_t>(mesh, velocity, grain, cornersPerSlab, result.gradient.values.data())
-             : gradientBySlabs<std::uint64_t>(mesh, velocity, grain, cornersPerSlab, result.gradient.values.data());
+      narrow ? gradientBySlabs<std::uint32_t>(mesh, velocity, grain, cornersPerSlab, avx2, result.gradient.values.data())
+             : gradientBySlabs<std::uint64_t>(mesh, velocity, grain, cornersPerSlab, avx2, result.gradient.values.data());
   return result;
 }
 

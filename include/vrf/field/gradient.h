@@ -58,11 +58,20 @@ const mesh::DataArray& findVelocity(const mesh::HexMesh& mesh, const GradientOpt
 /// Computes (or, with options.gradientArray, takes from the mesh) the nodal velocity gradient.
 GradientResult computeVelocityGradient(const mesh::HexMesh& mesh, const GradientOptions& options = {});
 
+/// Which code sums the corners of a node. Both give bitwise the same gradient (tested); Auto takes
+/// AVX2 where the CPU has it, unless the environment sets VRF_GRADIENT_KERNEL=portable.
+enum class GradientKernel { Auto, Portable, Avx2 };
+
+/// Whether GradientKernel::Avx2 can run here (an x86-64 build on a CPU with AVX2); where it
+/// cannot, asking for it gives the portable code.
+bool gradientAvx2Available();
+
 /// Computes the nodal gradient of the given 3-component nodal field (one tuple per node).
 /// `cornersPerSlab` bounds the node-to-corner table built at a time (0: a sixteenth of the mesh's
-/// corners, at least 2^22); the result is bitwise the same for any value and any `grain`.
+/// corners, at least 2^22); the result is bitwise the same for any value, any `grain` and either kernel.
 GradientResult computeNodalGradient(const mesh::HexMesh& mesh, const mesh::DataArray& velocity,
-                                    std::size_t grain = 1u << 13, std::uint64_t cornersPerSlab = 0);
+                                    std::size_t grain = 1u << 13, std::uint64_t cornersPerSlab = 0,
+                                    GradientKernel kernel = GradientKernel::Auto);
 
 /// Per-corner gradient of one cell: J at corner `corner` from coordinates and velocities of its
 /// 8 nodes; writes the corner Jacobian determinant to `det` (J is zero if det <= 0).
