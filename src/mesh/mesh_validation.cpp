@@ -1,7 +1,9 @@
 #include "vrf/mesh/mesh_validation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <mutex>
 
 #include "vrf/core/error.h"
@@ -30,31 +32,62 @@ constexpr std::array<std::array<std::size_t, 3>, 8> kNeighbours = [] {
   return table;
 }();
 
+/// The 12 edges of a hex as (corner, neighbour) with corner < neighbour, from kNeighbours.
+constexpr std::array<std::array<std::size_t, 2>, 12> kEdges = [] {
+  std::array<std::array<std::size_t, 2>, 12> edges{};
+  std::size_t count = 0;
+  for (std::size_t c = 0; c < 8; ++c)
+    for (std::size_t axis = 0; axis < 3; ++axis)
+      if (c < kNeighbours[c][axis]) edges[count++] = {c, kNeighbours[c][axis]};
+  return edges;
+}();
+
 constexpr std::size_t kGrain = 1u << 14;
 
 }  // namespace
 
 double minScaledCornerJacobian(const HexMesh& mesh, CellId cell) {
+  // Scalar doubles with every operation spelled out (the Eigen form took some 1,200 instructions
+  // per cell, as much as inflating the cell's share of a compressed file): the same operations in
+  // the same order as Eigen's Vec3d::squaredNorm and Mat3d::determinant, so the same bits
+  // (tests/mesh/corner_jacobian_test.cpp).
   const Hex& hex = mesh.cells[cell];
-  std::array<Vec3d, 8> x;
-  for (std::size_t i = 0; i < 8; ++i) x[i] = mesh.points[hex[i]].cast<double>();
+  // Unrolled whole, so that every table index is a constant and the corners live in registers.
+  double x[8][3];
+#pragma GCC unroll 8
+  for (std::size_t i = 0; i < 8; ++i) {
+    const Vec3f& p = mesh.points[hex[i]];
+    for (std::size_t r = 0; r < 3; ++r) x[i][r] = static_cast<double>(p[static_cast<Eigen::Index>(r)]);
+  }
+  // The longest edge: each of the 12 edges once. The 24 corner edges are these, each twice and
+  // once reversed, which leaves its squared length's bits alone; a NaN never wins std::max.
   double longest = 0.0;
-  for (int c = 0; c < 8; ++c)
-    for (int axis = 0; axis < 3; ++axis)
-      longest = std::max(longest, (x[kNeighbours[static_cast<std::size_t>(c)][static_cast<std::size_t>(axis)]] -
-                                   x[static_cast<std::size_t>(c)]).squaredNorm());
+#pragma GCC unroll 12
+  for (const auto& [from, to] : kEdges) {
+    const double dx = x[to][0] - x[from][0];
+    const double dy = x[to][1] - x[from][1];
+    const double dz = x[to][2] - x[from][2];
+    longest = std::max(longest, dx * dx + dy * dy + dz * dz);
+  }
   longest = std::sqrt(longest);
   if (!(longest > 0.0)) return 0.0;
   double smallest = std::numeric_limits<double>::infinity();
-  for (int c = 0; c < 8; ++c) {
-    // Edge vectors along +xi, +eta, +zeta at this corner (flip the sign where the corner sits at 1).
-    Mat3d jac;
-    for (int axis = 0; axis < 3; ++axis) {
-      const double sign = kHexCorner[static_cast<std::size_t>(c)][static_cast<std::size_t>(axis)] ? -1.0 : 1.0;
-      jac.col(axis) = sign * (x[kNeighbours[static_cast<std::size_t>(c)][static_cast<std::size_t>(axis)]] -
-                              x[static_cast<std::size_t>(c)]);
+#pragma GCC unroll 8
+  for (std::size_t c = 0; c < 8; ++c) {
+    // m[r][a]: the edge along +xi_a at this corner (sign flipped where the corner sits at 1).
+    double m[3][3];
+#pragma GCC unroll 3
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double sign = kHexCorner[c][a] ? -1.0 : 1.0;
+      const std::size_t other = kNeighbours[c][a];
+#pragma GCC unroll 3
+      for (std::size_t r = 0; r < 3; ++r) m[r][a] = sign * (x[other][r] - x[c][r]);
     }
-    smallest = std::min(smallest, jac.determinant());
+    // Eigen's 3x3 determinant: m00 (m11 m22 - m12 m21) - m01 (m10 m22 - m12 m20) + m02 (m10 m21 - m11 m20).
+    const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                       m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                       m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    smallest = std::min(smallest, det);
   }
   return smallest / (longest * longest * longest);
 }
