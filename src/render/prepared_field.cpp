@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "vrf/core/error.h"
+#include "vrf/core/parallel.h"
 #include "vrf/field/gradient.h"
 #include "vrf/mesh/cell_statistics.h"
 #include "vrf/parallel/collective_failure.h"
@@ -74,10 +75,6 @@ PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, co
       throw InternalError("prepareField: trusted-node mask does not match the mesh");
     out.bounds = context->bounds;
     out.defaultStep = context->defaultStep;
-  } else {
-    const mesh::CellStatistics statistics = mesh::measureCells(mesh);
-    out.bounds = mesh.bounds();
-    out.defaultStep = statistics.defaultStep();
   }
   orientation::OrientationConfig config;
   config.method = scene.model == VisualModel::Eigen ? orientation::Method::Eigen : orientation::Method::Tensor;
@@ -89,23 +86,44 @@ PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, co
 
   // Local work first. A distributed run agrees on failures (a missing array fails on every rank
   // alike) before the reductions, so the message is printed once and no rank waits forever.
+  // The cell statistics run beside the field's work, as a second task: the gradient begins with
+  // serial passes (the corner counts, the zero fill of its output) that would otherwise leave a
+  // thread idle. Both are deterministic, so the results are those of running them in turn.
   std::exception_ptr failure;
-  try {
-    if (scene.model == VisualModel::Scalar) {
-      extractScalar(mesh, scene, source, context, out);
-    } else {
-      field::GradientOptions options;
-      options.source = source;
-      options.velocityArray = scene.input.velocityArray;
-      options.gradientArray = scene.input.gradientArray;
-      out.velocity = &field::findVelocity(mesh, options);
-      out.gradient = field::computeVelocityGradient(mesh, options).gradient;
-      scales = orientation::measureScales(out.gradient, out.velocity,
-                                          context ? context->trustedNodes : std::span<const std::uint8_t>{});
+  std::exception_ptr statisticsFailure;
+  mesh::CellStatistics statistics;
+  parallelForChunks(2, 1, [&](std::size_t task, std::size_t) {
+    if (task == 0) {
+      if (context) return;
+      try {
+        statistics = mesh::measureCells(mesh);
+        out.bounds = mesh.bounds();
+      } catch (...) {
+        statisticsFailure = std::current_exception();
+      }
+      return;
     }
-  } catch (...) {
-    if (!context) throw;
-    failure = std::current_exception();
+    try {
+      if (scene.model == VisualModel::Scalar) {
+        extractScalar(mesh, scene, source, context, out);
+      } else {
+        field::GradientOptions options;
+        options.source = source;
+        options.velocityArray = scene.input.velocityArray;
+        options.gradientArray = scene.input.gradientArray;
+        out.velocity = &field::findVelocity(mesh, options);
+        out.gradient = field::computeVelocityGradient(mesh, options).gradient;
+        scales = orientation::measureScales(out.gradient, out.velocity,
+                                            context ? context->trustedNodes : std::span<const std::uint8_t>{});
+      }
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  if (statisticsFailure) std::rethrow_exception(statisticsFailure);
+  if (!context) {
+    out.defaultStep = statistics.defaultStep();
+    if (failure) std::rethrow_exception(failure);
   }
   if (context) parallel::agreeOnFailure(*context->communicator, failure);
 
