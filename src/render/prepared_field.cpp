@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "vrf/core/error.h"
+#include "vrf/core/parallel.h"
 #include "vrf/field/gradient.h"
 #include "vrf/mesh/cell_statistics.h"
 #include "vrf/parallel/collective_failure.h"
@@ -74,9 +75,6 @@ PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, co
       throw InternalError("prepareField: trusted-node mask does not match the mesh");
     out.bounds = context->bounds;
     out.defaultStep = context->defaultStep;
-  } else {
-    out.bounds = stored.bounds ? *stored.bounds : mesh.bounds();
-    out.defaultStep = stored.defaultStep ? *stored.defaultStep : mesh::measureCells(mesh).defaultStep();
   }
   orientation::OrientationConfig config;
   config.method = scene.model == VisualModel::Eigen ? orientation::Method::Eigen : orientation::Method::Tensor;
@@ -88,33 +86,51 @@ PreparedField prepareField(const mesh::HexMesh& mesh, const SceneDesc& scene, co
 
   // Local work first. A distributed run agrees on failures (a missing array fails on every rank
   // alike) before the reductions, so the message is printed once and no rank waits forever.
+  // The cell statistics run beside the field's work, as a second task: the gradient begins with
+  // serial passes (the corner counts, the zero fill of its output) that would otherwise leave a
+  // thread idle. Both are deterministic, so the results are those of running them in turn.
   std::exception_ptr failure;
-  try {
-    if (scene.model == VisualModel::Scalar) {
-      extractScalar(mesh, scene, source, context, out);
-    } else {
-      field::GradientOptions options;
-      options.source = source;
-      options.velocityArray = scene.input.velocityArray;
-      options.gradientArray = scene.input.gradientArray;
-      out.velocity = &field::findVelocity(mesh, options);
-      if (stored.gradient) {
-        if (stored.gradient->components != 9 || stored.gradient->tuples() != mesh.nodeCount())
-          throw InternalError("prepareField: the stored gradient does not match the mesh");
-        out.gradient = std::move(*stored.gradient);
-        out.gradient.name = std::string(field::kVelocityGradientName);
-      } else {
-        out.gradient = field::computeVelocityGradient(mesh, options).gradient;
+  std::exception_ptr statisticsFailure;
+  parallelForChunks(2, 1, [&](std::size_t task, std::size_t) {
+    if (task == 0) {
+      if (context) return;
+      try {
+        // A prepared cache brings the bounds and the default step (render/prepared_cache.h).
+        out.bounds = stored.bounds ? *stored.bounds : mesh.bounds();
+        out.defaultStep = stored.defaultStep ? *stored.defaultStep : mesh::measureCells(mesh).defaultStep();
+      } catch (...) {
+        statisticsFailure = std::current_exception();
       }
-      scales = stored.gradient && stored.scales
-                   ? *stored.scales
-                   : orientation::measureScales(out.gradient, out.velocity,
-                                                context ? context->trustedNodes : std::span<const std::uint8_t>{});
+      return;
     }
-  } catch (...) {
-    if (!context) throw;
-    failure = std::current_exception();
-  }
+    try {
+      if (scene.model == VisualModel::Scalar) {
+        extractScalar(mesh, scene, source, context, out);
+      } else {
+        field::GradientOptions options;
+        options.source = source;
+        options.velocityArray = scene.input.velocityArray;
+        options.gradientArray = scene.input.gradientArray;
+        out.velocity = &field::findVelocity(mesh, options);
+        if (stored.gradient) {
+          if (stored.gradient->components != 9 || stored.gradient->tuples() != mesh.nodeCount())
+            throw InternalError("prepareField: the stored gradient does not match the mesh");
+          out.gradient = std::move(*stored.gradient);
+          out.gradient.name = std::string(field::kVelocityGradientName);
+        } else {
+          out.gradient = field::computeVelocityGradient(mesh, options).gradient;
+        }
+        scales = stored.gradient && stored.scales
+                     ? *stored.scales
+                     : orientation::measureScales(out.gradient, out.velocity,
+                                                  context ? context->trustedNodes : std::span<const std::uint8_t>{});
+      }
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  if (statisticsFailure) std::rethrow_exception(statisticsFailure);
+  if (!context && failure) std::rethrow_exception(failure);
   if (context) parallel::agreeOnFailure(*context->communicator, failure);
 
   if (scene.model == VisualModel::Scalar) {
