@@ -2,16 +2,18 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <optional>
 #include <span>
 
 #include "vrf/core/error.h"
 #include "vrf/distributed/cell_exchange.h"
+#include "vrf/distributed/mesh_assembly.h"
 #include "vrf/distributed/serialization.h"
 #include "vrf/mesh/cell_statistics.h"
-#include "vrf/mesh/node_merge.h"
 #include "vrf/parallel/collective_failure.h"
 
 namespace vrf::distributed {
@@ -28,13 +30,15 @@ constexpr int kTagCells = 203;
 /// The decomposition is built from at most this many centroids (a regular subsample).
 constexpr std::uint64_t kMaxDecompositionPoints = std::uint64_t{1} << 18;
 
-// ---- the point-array layout every rank agrees on -------------------------------------------
+/// Seconds since `start`, and `start` moved to now: consecutive calls time consecutive steps.
+double lap(std::chrono::steady_clock::time_point& start) {
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - start).count();
+  start = now;
+  return seconds;
+}
 
-struct ArrayLayout {
-  std::string name;
-  int components = 1;
-  ScalarType sourceType = ScalarType::Float32;
-};
+// ---- the point-array layout every rank agrees on -------------------------------------------
 
 std::vector<ArrayLayout> layoutOf(const mesh::FieldSet& set) {
   std::vector<ArrayLayout> layout;
@@ -90,11 +94,14 @@ bool sameLayout(const std::vector<ArrayLayout>& a, const std::vector<ArrayLayout
 /// The point and cell arrays of the first rank that has cells; InputError when another rank's differ.
 MeshLayout agreeOnLayout(const Share& share, Communicator& comm) {
   BinaryWriter w;
-  const bool has = !share.mesh.cells.empty();
+  // The pieces of a share agree on their arrays (readShare checks it): the first with cells speaks.
+  const auto withCells = std::find_if(share.pieces.begin(), share.pieces.end(),
+                                      [](const mesh::HexMesh& piece) { return !piece.cells.empty(); });
+  const bool has = withCells != share.pieces.end();
   w.put<std::uint8_t>(has ? 1 : 0);
   if (has) {
-    putLayout(w, layoutOf(share.mesh.pointData));
-    putLayout(w, layoutOf(share.mesh.cellData));
+    putLayout(w, layoutOf(withCells->pointData));
+    putLayout(w, layoutOf(withCells->cellData));
   }
   const std::vector<std::vector<std::byte>> all = comm.allgather(w.take(), kTagLayout);
   std::optional<MeshLayout> agreed;
@@ -137,12 +144,18 @@ std::vector<ArrayLayout> selectCellArrays(const std::vector<ArrayLayout>& layout
 // ---- decomposition ------------------------------------------------------------------------
 
 /// Subsampled centroids of every rank's cells, concatenated in rank order (the same on all ranks).
-std::vector<Vec3f> gatherCentroids(const mesh::HexMesh& share, std::uint64_t globalCells, Communicator& comm) {
+/// The stride runs over the share's cells in piece order, as if the pieces were one mesh.
+std::vector<Vec3f> gatherCentroids(const Share& share, std::uint64_t globalCells, Communicator& comm) {
   const std::uint64_t stride = std::max<std::uint64_t>(1, (globalCells + kMaxDecompositionPoints - 1) / kMaxDecompositionPoints);
   std::vector<float> mine;
-  for (std::size_t c = 0; c < share.cells.size(); c += stride) {
-    const Vec3f p = mesh::cellCentroid(share, share.cells[c]);
-    mine.insert(mine.end(), {p.x(), p.y(), p.z()});
+  std::size_t offset = 0;  // index, in the piece, of its first cell on the stride
+  for (const mesh::HexMesh& piece : share.pieces) {
+    std::size_t c = offset;
+    for (; c < piece.cells.size(); c += stride) {
+      const Vec3f p = mesh::cellCentroid(piece, piece.cells[c]);
+      mine.insert(mine.end(), {p.x(), p.y(), p.z()});
+    }
+    offset = c - piece.cells.size();
   }
   const auto all = comm.allgather(std::as_bytes(std::span<const float>(mine)), kTagCentroids);
   std::vector<Vec3f> points;
@@ -155,109 +168,175 @@ std::vector<Vec3f> gatherCentroids(const mesh::HexMesh& share, std::uint64_t glo
 }
 
 // ---- cell messages -------------------------------------------------------------------------
+//
+// A message to one rank holds, for each piece of the sender's share with cells for that rank, a
+// sub-piece: u64 cells, u64 nodes, the nodes' global ids (int64, only when merging by id), their
+// coordinates (3 floats), the point arrays, the selected cell arrays, then 8 uint32 corners per
+// cell indexing the sub-piece's nodes. No cells for the rank: an empty message.
 
-/// Serializes `cells` of `share` with their nodes (ids, coordinates, point values, in that order).
-/// `stamp`/`slot` are per-node scratch: stamp[n] == mark when node n is already in this message.
-std::vector<std::byte> packCells(const Share& share, const std::vector<ArrayLayout>& layout,
-                                 const std::vector<ArrayLayout>& cellLayout, std::span<const std::uint32_t> cells,
-                                 std::vector<std::uint32_t>& stamp, std::vector<std::uint32_t>& slot,
-                                 std::uint32_t mark) {
-  const mesh::HexMesh& m = share.mesh;
-  std::vector<std::uint32_t> nodes;
-  for (const std::uint32_t c : cells)
-    for (const mesh::NodeId n : m.cells[c])
-      if (stamp[n] != mark) {
-        stamp[n] = mark;
-        slot[n] = static_cast<std::uint32_t>(nodes.size());
-        nodes.push_back(n);
-      }
-  // Bulk copies into a writer sized up front: one put per node or corner (millions of them for a
-  // large share) each grew the buffer.
-  std::size_t bytes = 2 * sizeof(std::uint64_t) + nodes.size() * (sizeof(std::int64_t) + 3 * sizeof(float)) +
-                      cells.size() * sizeof(mesh::Hex);
-  for (const ArrayLayout& a : layout) bytes += nodes.size() * static_cast<std::size_t>(a.components) * sizeof(float);
-  for (const ArrayLayout& a : cellLayout) bytes += cells.size() * static_cast<std::size_t>(a.components) * sizeof(float);
-  BinaryWriter w;
-  w.reserve(bytes);
-  w.put<std::uint64_t>(cells.size());
-  w.put<std::uint64_t>(nodes.size());
-  {
-    std::vector<std::int64_t> ids(nodes.size(), 0);
-    if (share.hasIds)
-      for (std::size_t i = 0; i < nodes.size(); ++i) ids[i] = m.globalNodeIds[nodes[i]];
-    w.putSpan(std::span<const std::int64_t>(ids));
-  }
-  {
-    std::vector<float> xyz(3 * nodes.size());
-    for (std::size_t i = 0; i < nodes.size(); ++i) std::copy_n(m.points[nodes[i]].data(), 3, xyz.data() + 3 * i);
-    w.putSpan(std::span<const float>(xyz));
-  }
-  for (const ArrayLayout& a : layout) {
-    const mesh::DataArray* array = m.pointData.find(a.name);
-    if (array == nullptr || array->components != a.components)
-      throw InternalError("domain loading: point array '" + a.name + "' missing on a rank with cells");
-    const auto comps = static_cast<std::size_t>(a.components);
-    std::vector<float> values(comps * nodes.size());
-    for (std::size_t i = 0; i < nodes.size(); ++i)
-      std::copy_n(array->values.data() + nodes[i] * comps, comps, values.data() + comps * i);
-    w.putSpan(std::span<const float>(values));
-  }
-  for (const ArrayLayout& a : cellLayout) {
-    const mesh::DataArray* array = m.cellData.find(a.name);
-    if (array == nullptr || array->components != a.components)
-      throw InternalError("domain loading: cell array '" + a.name + "' missing on a rank with cells");
-    const auto comps = static_cast<std::size_t>(a.components);
-    std::vector<float> values(comps * cells.size());
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      std::copy_n(array->values.data() + cells[i] * comps, comps, values.data() + comps * i);
-    w.putSpan(std::span<const float>(values));
-  }
-  std::vector<std::uint32_t> corners(8 * cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i)
-    for (std::size_t k = 0; k < 8; ++k) corners[8 * i + k] = slot[m.cells[cells[i]][k]];
-  w.putSpan(std::span<const std::uint32_t>(corners));
-  return w.take();
+/// routes[piece][block]: the cells of each piece of a share that block `block` must receive.
+using CellRoutes = std::vector<std::vector<std::vector<std::uint32_t>>>;
+
+CellRoutes routeShare(const Share& share, const parallel::KdDecomposition& kd, double margin) {
+  CellRoutes routes;
+  routes.reserve(share.pieces.size());
+  for (const mesh::HexMesh& piece : share.pieces)
+    routes.push_back(routeCells(
+        kd, piece.cells.size(), [&](std::size_t c) { return mesh::cellBounds(piece, piece.cells[c]); }, margin));
+  return routes;
 }
 
-/// The mesh piece one message carries; global ids kept when `byId`.
-mesh::HexMesh unpackCells(std::span<const std::byte> message, const std::vector<ArrayLayout>& layout,
-                          const std::vector<ArrayLayout>& cellLayout, bool byId, int from) {
-  BinaryReader r(message, "domain loading: cell message from rank " + std::to_string(from));
-  mesh::HexMesh piece;
-  const std::size_t cells = r.getCount(8 * sizeof(std::uint32_t));
-  const std::size_t nodes = r.getCount(sizeof(std::int64_t) + 3 * sizeof(float));
-  std::vector<std::int64_t> ids(nodes);
-  r.getSpan(std::span<std::int64_t>(ids));
-  if (byId) piece.globalNodeIds = std::move(ids);
-  {
-    std::vector<float> xyz(3 * nodes);
-    r.getSpan(std::span<float>(xyz));
-    piece.points.resize(nodes);
-    for (std::size_t i = 0; i < nodes; ++i) piece.points[i] = Vec3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-  }
-  for (const ArrayLayout& a : layout) {
-    mesh::DataArray array{a.name, a.components, {}, a.sourceType};
-    array.values.resize(nodes * static_cast<std::size_t>(a.components));
-    r.getSpan(std::span<float>(array.values));
-    piece.pointData.add(std::move(array));
-  }
-  for (const ArrayLayout& a : cellLayout) {
-    mesh::DataArray array{a.name, a.components, {}, a.sourceType};
-    array.values.resize(cells * static_cast<std::size_t>(a.components));
-    r.getSpan(std::span<float>(array.values));
-    piece.cellData.add(std::move(array));
-  }
-  piece.cells.resize(cells);
-  std::vector<std::uint32_t> corners(8 * cells);
-  r.getSpan(std::span<std::uint32_t>(corners));
-  for (std::size_t c = 0; c < cells; ++c)
-    for (std::size_t k = 0; k < 8; ++k) {
-      const std::uint32_t n = corners[8 * c + k];
-      if (n >= nodes) throw InternalError("domain loading: bad node index in the cell message from rank " + std::to_string(from));
-      piece.cells[c][k] = n;
+/// Serializes a share's cells for one destination at a time, values gathered straight into the
+/// message (no staging vector per array).
+class MessagePacker {
+ public:
+  MessagePacker(const Share& share, const std::vector<ArrayLayout>& layout, const std::vector<ArrayLayout>& cellLayout,
+                bool byId)
+      : share_(share), byId_(byId) {
+    std::size_t maxNodes = 0;
+    for (const mesh::HexMesh& piece : share.pieces) {
+      maxNodes = std::max(maxNodes, piece.nodeCount());
+      std::vector<const mesh::DataArray*> point, cell;
+      for (const ArrayLayout& a : layout) point.push_back(find(piece.pointData, a, piece.nodeCount(), "point"));
+      for (const ArrayLayout& a : cellLayout) cell.push_back(find(piece.cellData, a, piece.cellCount(), "cell"));
+      pointArrays_.push_back(std::move(point));
+      cellArrays_.push_back(std::move(cell));
     }
+    stamp_.assign(maxNodes, UINT32_MAX);
+    slot_.assign(maxNodes, 0);
+    for (const ArrayLayout& a : layout) nodeBytes_ += static_cast<std::size_t>(a.components) * sizeof(float);
+    for (const ArrayLayout& a : cellLayout) cellBytes_ += static_cast<std::size_t>(a.components) * sizeof(float);
+    nodeBytes_ += 3 * sizeof(float) + (byId ? sizeof(std::int64_t) : 0);
+    cellBytes_ += sizeof(mesh::Hex);
+  }
+
+  std::vector<std::byte> pack(const CellRoutes& routes, int block) {
+    const auto b = static_cast<std::size_t>(block);
+    std::size_t subPieces = 0, bound = sizeof(std::uint64_t);
+    for (std::size_t p = 0; p < routes.size(); ++p) {
+      const std::size_t cells = routes[p][b].size();
+      if (cells == 0) continue;
+      ++subPieces;
+      // At most 8 new nodes per cell: an upper bound, whose untouched pages cost nothing.
+      bound += 2 * sizeof(std::uint64_t) + cells * cellBytes_ + std::min(8 * cells, share_.pieces[p].nodeCount()) * nodeBytes_;
+    }
+    if (subPieces == 0) return {};
+    BinaryWriter w;
+    w.reserve(bound);
+    w.put<std::uint64_t>(subPieces);
+    for (std::size_t p = 0; p < routes.size(); ++p)
+      if (!routes[p][b].empty()) packPiece(w, p, routes[p][b]);
+    return w.take();
+  }
+
+ private:
+  static const mesh::DataArray* find(const mesh::FieldSet& set, const ArrayLayout& a, std::size_t tuples,
+                                     const char* kind) {
+    const mesh::DataArray* array = set.find(a.name);
+    if (array == nullptr || array->components != a.components || array->tuples() != tuples)
+      throw InternalError(std::string("domain loading: ") + kind + " array '" + a.name + "' missing on a rank with cells");
+    return array;
+  }
+
+  template <class T>
+  static void putGathered(BinaryWriter& w, std::span<const std::uint32_t> indices, const T* values, std::size_t width) {
+    std::byte* out = w.extend(indices.size() * width * sizeof(T));
+    for (const std::uint32_t i : indices) {
+      std::memcpy(out, values + static_cast<std::size_t>(i) * width, width * sizeof(T));
+      out += width * sizeof(T);
+    }
+  }
+
+  void packPiece(BinaryWriter& w, std::size_t p, std::span<const std::uint32_t> cells) {
+    const mesh::HexMesh& m = share_.pieces[p];
+    const std::uint32_t mark = nextMark_++;
+    nodes_.clear();
+    for (const std::uint32_t c : cells)
+      for (const mesh::NodeId n : m.cells[c])
+        if (stamp_[n] != mark) {
+          stamp_[n] = mark;
+          slot_[n] = static_cast<std::uint32_t>(nodes_.size());
+          nodes_.push_back(n);
+        }
+    w.put<std::uint64_t>(cells.size());
+    w.put<std::uint64_t>(nodes_.size());
+    const std::span<const std::uint32_t> nodes(nodes_);
+    if (byId_) putGathered(w, nodes, m.globalNodeIds.data(), 1);
+    static_assert(sizeof(Vec3f) == 3 * sizeof(float));
+    putGathered(w, nodes, m.points.front().data(), 3);
+    for (const mesh::DataArray* a : pointArrays_[p])
+      putGathered(w, nodes, a->values.data(), static_cast<std::size_t>(a->components));
+    for (const mesh::DataArray* a : cellArrays_[p])
+      putGathered(w, cells, a->values.data(), static_cast<std::size_t>(a->components));
+    std::byte* out = w.extend(cells.size() * sizeof(mesh::Hex));
+    for (const std::uint32_t c : cells) {
+      mesh::Hex corners;
+      for (std::size_t k = 0; k < 8; ++k) corners[k] = slot_[m.cells[c][k]];
+      std::memcpy(out, corners.data(), sizeof(corners));
+      out += sizeof(corners);
+    }
+  }
+
+  const Share& share_;
+  bool byId_;
+  std::vector<std::vector<const mesh::DataArray*>> pointArrays_, cellArrays_;  ///< Per piece, in layout order.
+  std::vector<std::uint32_t> stamp_, slot_;  ///< Per node: stamp_[n] == mark when n is in the sub-piece.
+  std::uint32_t nextMark_ = 0;
+  std::vector<std::uint32_t> nodes_;
+  std::size_t nodeBytes_ = 0, cellBytes_ = 0;
+};
+
+/// The sub-pieces of a message, in place.
+std::vector<PieceView> parseMessage(std::span<const std::byte> message, std::size_t pointArrays,
+                                    const std::vector<ArrayLayout>& layout, const std::vector<ArrayLayout>& cellLayout,
+                                    bool byId, int from) {
+  std::vector<PieceView> views;
+  if (message.empty()) return views;
+  BinaryReader r(message, "domain loading: cell message from rank " + std::to_string(from));
+  const std::size_t count = r.getCount(2 * sizeof(std::uint64_t));
+  for (std::size_t i = 0; i < count; ++i) {
+    PieceView v;
+    v.cells = r.getCount(sizeof(mesh::Hex));
+    v.nodes = r.getCount(3 * sizeof(float));
+    if (byId) v.ids = r.getBytes(v.nodes * sizeof(std::int64_t)).data();
+    v.xyz = r.getBytes(v.nodes * 3 * sizeof(float)).data();
+    for (std::size_t a = 0; a < pointArrays; ++a)
+      v.pointValues.push_back(r.getBytes(v.nodes * static_cast<std::size_t>(layout[a].components) * sizeof(float)).data());
+    for (const ArrayLayout& a : cellLayout)
+      v.cellValues.push_back(r.getBytes(v.cells * static_cast<std::size_t>(a.components) * sizeof(float)).data());
+    v.corners = r.getBytes(v.cells * sizeof(mesh::Hex)).data();
+    views.push_back(std::move(v));
+  }
   r.expectEnd();
-  return piece;
+  return views;
+}
+
+/// The rank's mesh from the messages it received (in source order, freeing each once merged).
+mesh::HexMesh assembleMessages(std::vector<std::vector<std::byte>>& incoming, const std::vector<ArrayLayout>& layout,
+                               const std::vector<ArrayLayout>& cellLayout, bool byId, const std::string& source) {
+  std::vector<std::vector<PieceView>> views;
+  std::size_t nodes = 0, cells = 0;
+  std::int64_t minId = std::numeric_limits<std::int64_t>::max(), maxId = std::numeric_limits<std::int64_t>::min();
+  for (std::size_t from = 0; from < incoming.size(); ++from) {
+    views.push_back(parseMessage(incoming[from], layout.size(), layout, cellLayout, byId, static_cast<int>(from)));
+    for (const PieceView& v : views.back()) {
+      nodes += v.nodes;
+      cells += v.cells;
+      if (byId)
+        for (std::size_t n = 0; n < v.nodes; ++n) {
+          const std::int64_t id = v.id(n);
+          minId = std::min(minId, id);
+          maxId = std::max(maxId, id);
+        }
+    }
+  }
+  MeshAssembler assembler(layout, cellLayout, byId, nodes, cells, minId, maxId, source);
+  for (std::size_t from = 0; from < incoming.size(); ++from) {
+    for (const PieceView& v : views[from]) assembler.add(v);
+    std::vector<PieceView>().swap(views[from]);
+    std::vector<std::byte>().swap(incoming[from]);
+  }
+  return assembler.finish();
 }
 
 }  // namespace
@@ -266,6 +345,7 @@ LocalDomain loadDomain(const ShareSource& input, const MarginRule& marginRule, C
   const int rank = comm.rank(), size = comm.size();
   const std::uint64_t sentBefore = comm.bytesSent();
   LocalDomain domain;
+  auto clock = std::chrono::steady_clock::now();
 
   // 1. Local: read or generate this rank's share; failures are agreed on before any collective.
   Share share;
@@ -276,22 +356,31 @@ LocalDomain loadDomain(const ShareSource& input, const MarginRule& marginRule, C
     failure = std::current_exception();
   }
   parallel::agreeOnFailure(comm, failure);
+  domain.steps.read = lap(clock);
   domain.source = share.source;
   domain.warnings = std::move(share.warnings);
 
   // 2. Whole-mesh facts as reductions of the shares' statistics.
   const MeshLayout agreed = agreeOnLayout(share, comm);
   const std::vector<ArrayLayout>& layout = agreed.point;
-  const mesh::CellStatistics stats = mesh::measureCells(share.mesh);
+  mesh::CellStatistics stats;
+  for (const mesh::HexMesh& piece : share.pieces) {
+    const mesh::CellStatistics p = mesh::measureCells(piece);
+    stats.shortestEdgeSum += p.shortestEdgeSum;
+    stats.measuredCells += p.measuredCells;
+    stats.maxDiagonal = std::max(stats.maxDiagonal, p.maxDiagonal);
+    if (!piece.cells.empty()) stats.bounds.extend(p.bounds);
+  }
+  const std::size_t shareCells = share.cellCount();
   std::array<double, 8> maxima{stats.maxDiagonal,
                                -static_cast<double>(stats.bounds.lower.x()), -static_cast<double>(stats.bounds.lower.y()),
                                -static_cast<double>(stats.bounds.lower.z()), static_cast<double>(stats.bounds.upper.x()),
                                static_cast<double>(stats.bounds.upper.y()), static_cast<double>(stats.bounds.upper.z()),
-                               share.mesh.cells.empty() ? 0.0 : (share.hasIds ? 0.0 : 1.0)};
+                               shareCells == 0 ? 0.0 : (share.hasIds ? 0.0 : 1.0)};
   comm.allreduce(maxima, ReduceOp::Max);
   std::array<double, 1> sums{stats.shortestEdgeSum};
   comm.allreduce(sums, ReduceOp::Sum);
-  std::array<std::uint64_t, 2> counts{stats.measuredCells, share.mesh.cellCount()};
+  std::array<std::uint64_t, 2> counts{stats.measuredCells, shareCells};
   comm.allreduce(counts, ReduceOp::Sum);
   domain.globalCells = counts[1];
   if (domain.globalCells == 0) throwInputError(share.source, "cells", "the mesh has no cells to render");
@@ -309,26 +398,33 @@ LocalDomain loadDomain(const ShareSource& input, const MarginRule& marginRule, C
     throw InternalError("domain loading: margins must satisfy 0 <= core <= ghost");
 
   // 3. The decomposition, identical on every rank.
-  const std::vector<Vec3f> centroids = gatherCentroids(share.mesh, domain.globalCells, comm);
+  const std::vector<Vec3f> centroids = gatherCentroids(share, domain.globalCells, comm);
   domain.decomposition = std::make_unique<parallel::KdDecomposition>(centroids, std::span<const double>{}, size, domain.bounds);
   const parallel::KdDecomposition& kd = *domain.decomposition;
+  domain.steps.decomposition = lap(clock);
 
-  // 4. Send every cell to the ranks whose block grown by the ghost margin it overlaps.
+  // 4. Send every cell to the ranks whose block grown by the ghost margin it overlaps, one
+  //    destination at a time (a ring, as Communicator::alltoall), so that only one outgoing
+  //    message exists at once; then build the mesh straight from the messages.
   {
-    std::vector<std::uint32_t> stamp(share.mesh.nodeCount(), UINT32_MAX), slot(share.mesh.nodeCount(), 0);
-    const std::vector<std::vector<std::byte>> incoming = exchangeCells(
-        comm, kd, share.mesh.cells.size(),
-        [&](std::size_t c) { return mesh::cellBounds(share.mesh, share.mesh.cells[c]); }, margins.ghost,
-        [&](int block, std::span<const std::uint32_t> cells) {
-          return packCells(share, layout, cellLayout, cells, stamp, slot, static_cast<std::uint32_t>(block));
-        },
-        [&] { share = Share{}; },  // the share is in the messages now
-        kTagCells);
-    std::vector<mesh::HexMesh> pieces;
-    for (std::size_t from = 0; from < incoming.size(); ++from)
-      if (!incoming[from].empty()) pieces.push_back(unpackCells(incoming[from], layout, cellLayout, byId, static_cast<int>(from)));
-    domain.mesh = mesh::mergeSharedNodes(std::move(pieces), domain.source);
+    std::vector<std::vector<std::byte>> incoming(static_cast<std::size_t>(size));
+    {
+      const CellRoutes routes = routeShare(share, kd, margins.ghost);
+      MessagePacker packer(share, layout, cellLayout, byId);
+      domain.steps.pack += lap(clock);
+      for (int round = 0; round < size; ++round) {
+        const int destination = (rank + round) % size, from = (rank - round + size) % size;
+        std::vector<std::byte> outgoing = packer.pack(routes, destination);
+        domain.steps.pack += lap(clock);
+        incoming[static_cast<std::size_t>(from)] =
+            round == 0 ? std::move(outgoing) : comm.shift(destination, from, kTagCells, outgoing);
+        domain.steps.exchange += lap(clock);
+      }
+    }
+    share = Share{};  // every cell is in a message now
+    domain.mesh = assembleMessages(incoming, layout, cellLayout, byId, domain.source);
   }
+  domain.steps.assembly = lap(clock);
 
   // 5. Which cells are core and owned, which nodes are trusted.
   const Bounds3f core = grownBox(kd.boxes()[static_cast<std::size_t>(rank)], margins.core);
@@ -350,6 +446,7 @@ LocalDomain loadDomain(const ShareSource& input, const MarginRule& marginRule, C
     throw InternalError("domain loading: ranks own " + std::to_string(ownedTotal) + " cells of " +
                         std::to_string(domain.globalCells));
   domain.bytesSent = comm.bytesSent() - sentBefore;
+  domain.steps.classify = lap(clock);
   return domain;
 }
 

@@ -184,6 +184,7 @@ class DistributedFrameSource final : public FrameSource {
     domain.mesh = mesh::HexMesh{};
     source_ = domain.source;
     loadBytes_ += domain.bytesSent;
+    loadSteps_ += domain.steps;
     domain_ = std::move(domain);
     context_ = DistributedFieldContext{&comm_, domain_->trustedNodes, domain_->bounds, domain_->defaultStep};
     return geometryChanged;
@@ -217,6 +218,7 @@ class DistributedFrameSource final : public FrameSource {
   bool distributed() const override { return true; }
   std::uint64_t loadBytesSent() const override { return loadBytes_; }
   std::uint64_t compositeBytesSent() const override { return compositeBytes_; }
+  distributed::LoadSteps loadSteps() const override { return loadSteps_; }
 
   void makeReportGlobal(RenderReport& report) override {
     PhaseTimes& t = report.times;
@@ -227,6 +229,10 @@ class DistributedFrameSource final : public FrameSource {
     std::array<double, 4> steps{b.triangleCodes, b.faceTopology, b.boundaryBvh, b.cellBvh};
     comm_.allreduce(steps, parallel::ReduceOp::Max);
     b = accel::TraversalBuildTimes{steps[0], steps[1], steps[2], steps[3]};
+    distributed::LoadSteps& l = report.loadSteps;
+    std::array<double, 6> load{l.read, l.decomposition, l.pack, l.exchange, l.assembly, l.classify};
+    comm_.allreduce(load, parallel::ReduceOp::Max);
+    l = distributed::LoadSteps{load[0], load[1], load[2], load[3], load[4], load[5]};
     std::array<std::uint64_t, 3> counts{report.totals.traversal.intervals, report.totals.samples,
                                         report.totals.newtonFailures};
     comm_.allreduce(counts, parallel::ReduceOp::Sum);
@@ -248,6 +254,7 @@ class DistributedFrameSource final : public FrameSource {
   std::optional<distributed::LocalDomain> domain_;  ///< Everything but the mesh (moved to mesh_).
   DistributedFieldContext context_;
   std::uint64_t loadBytes_ = 0, compositeBytes_ = 0;
+  distributed::LoadSteps loadSteps_;
 };
 
 }  // namespace

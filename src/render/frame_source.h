@@ -60,6 +60,8 @@ class FrameSource {
   /// Bytes this process sent while loading and while compositing, all frames so far.
   virtual std::uint64_t loadBytesSent() const = 0;
   virtual std::uint64_t compositeBytesSent() const = 0;
+  /// The steps of this process's distributed loads (all zero in one process).
+  virtual distributed::LoadSteps loadSteps() const { return {}; }
   /// Collective in a distributed job: phase times become the slowest rank's, counts and per-rank
   /// slots are summed, so that every rank holds the global report.
   virtual void makeReportGlobal(RenderReport& report) = 0;

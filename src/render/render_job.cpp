@@ -276,6 +276,11 @@ void writeTimings(const RenderReport& report, int frames, OutputPlan& plan, std:
         {"face_topology", report.traversalBuildTimes.faceTopology},
         {"boundary_bvh", report.traversalBuildTimes.boundaryBvh},
         {"cell_bvh", report.traversalBuildTimes.cellBvh}}},
+      // The steps of times.load in a distributed job (each the slowest rank's; zero in one process).
+      {"load_steps",
+       {{"read", report.loadSteps.read}, {"decomposition", report.loadSteps.decomposition},
+        {"pack", report.loadSteps.pack}, {"exchange", report.loadSteps.exchange},
+        {"assembly", report.loadSteps.assembly}, {"classify", report.loadSteps.classify}}},
       {"peak_rss_bytes", report.peakResidentBytes},
       {"bytes_sent", sent},
       {"bytes_sent_load", report.loadBytesSent},
@@ -464,6 +469,7 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
   report.peakResidentBytes[static_cast<std::size_t>(rank)] = peakResidentBytes();
   report.loadBytesSent[static_cast<std::size_t>(rank)] = frameSource->loadBytesSent();
   report.compositeBytesSent[static_cast<std::size_t>(rank)] = frameSource->compositeBytesSent();
+  report.loadSteps = frameSource->loadSteps();
   frameSource->makeReportGlobal(report);
 
   if (writer && outputs.timings) writeTimings(report, selectedCount, outputs.plan, *outputs.timings);

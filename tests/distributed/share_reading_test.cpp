@@ -33,7 +33,8 @@ TEST(ShareReading, GeneratorSharesAreTheWholeMeshCutByCellRange) {
       SCOPED_TRACE("rank " + std::to_string(rank) + " of " + std::to_string(ranks));
       const distributed::Share share = distributed::readShare(source, rank, ranks);
       const auto [first, last] = distributed::shareRange(whole.cellCount(), rank, ranks);
-      const mesh::HexMesh& part = share.mesh;
+      ASSERT_EQ(share.pieces.size(), 1u);
+      const mesh::HexMesh& part = share.pieces.front();
       ASSERT_TRUE(share.hasIds);
       ASSERT_EQ(part.cellCount(), last - first);
       ASSERT_EQ(part.globalNodeIds.size(), part.nodeCount());

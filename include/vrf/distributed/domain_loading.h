@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "vrf/core/types.h"
+#include "vrf/distributed/load_steps.h"
 #include "vrf/distributed/share_reading.h"
 #include "vrf/mesh/hex_mesh.h"
 #include "vrf/parallel/communicator.h"
@@ -57,6 +58,7 @@ struct LocalDomain {
   std::uint64_t globalCells = 0;
   std::string source;                        ///< Names the input in messages.
   std::uint64_t bytesSent = 0;               ///< Sent by this rank while distributing cells.
+  LoadSteps steps;                           ///< This rank's time in each step of the load.
   std::vector<std::string> warnings;         ///< Validation warnings of what this rank read.
 };
 

@@ -32,6 +32,13 @@ class BinaryWriter {
   /// The length (64-bit), then the characters.
   void putString(const std::string& text);
 
+  /// `bytes` more bytes at the end, returned for the caller to fill (gathering values straight
+  /// into the message, without a staging copy). The pointer is valid until the next put.
+  std::byte* extend(std::size_t bytes) {
+    const std::size_t at = bytes_.size();
+    bytes_.resize(at + bytes);
+    return bytes_.data() + at;
+  }
   /// Room for `bytes` in all, so that many puts do not reallocate.
   void reserve(std::size_t bytes) { bytes_.reserve(bytes); }
   std::size_t size() const { return bytes_.size(); }
@@ -72,6 +79,8 @@ class BinaryReader {
   /// `elementBytes` each must still fit (so a corrupt count cannot drive a huge allocation).
   std::size_t getCount(std::size_t elementBytes);
   std::string getString();
+  /// The next `count` bytes, in place (not aligned for any type: read values with memcpy).
+  std::span<const std::byte> getBytes(std::size_t count) { return take(count); }
 
   std::size_t remaining() const { return bytes_.size() - offset_; }
   /// InternalError unless every byte was read.

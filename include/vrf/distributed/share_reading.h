@@ -2,8 +2,8 @@
 /// \file Which part of the input a rank reads in a distributed load, and reading it (local work,
 /// no communication). Each rank gets a disjoint share of the cells:
 /// - a generator creates only the cells of the rank's index range (shareRange);
-/// - a .pvtu is read piece by piece, rank r reading pieces r, r + P, ... (memory per rank ~1/P),
-///   its pieces merged (mesh::mergeSharedNodes);
+/// - a .pvtu is read piece by piece, rank r reading pieces r, r + P, ... (memory per rank ~1/P);
+///   the pieces stay apart (their shared nodes are merged once, where the cells arrive);
 /// - a single .vtk/.vtu file is read whole by every rank (the formats have no random access to
 ///   cells), which then keeps its index range; the peak memory of that read is the whole mesh on
 ///   every rank.
@@ -31,12 +31,17 @@ struct ShareSource {
 
 /// What one rank read or generated.
 struct Share {
-  mesh::HexMesh mesh;
-  /// mesh.globalNodeIds identifies nodes across ranks (generators and single files: the node's
-  /// index in the whole mesh; a .pvtu: its GlobalNodeIds when every piece has them).
+  /// The cells as read: one mesh per .pvtu piece file, else one mesh. The pieces have the same
+  /// point and cell arrays (names and components), else readShare fails.
+  std::vector<mesh::HexMesh> pieces;
+  /// Every piece's globalNodeIds identifies nodes across pieces and ranks (generators and single
+  /// files: the node's index in the whole mesh; a .pvtu: its GlobalNodeIds when every piece has
+  /// them; without, the pieces' ids are cleared).
   bool hasIds = false;
   std::string source;                  ///< Names the input in messages.
   std::vector<std::string> warnings;   ///< Validation warnings (a single file: rank 0's only).
+
+  std::size_t cellCount() const;
 };
 
 /// Rank `rank` of `size`'s contiguous range [first, second) of `count` items; the ranges of all

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vrf/accel/cell_traversal.h"
+#include "vrf/distributed/load_steps.h"
 #include "vrf/mesh/mesh_validation.h"
 #include "vrf/parallel/communicator.h"
 #include "vrf/render/scene.h"
@@ -53,6 +54,7 @@ struct RenderReport {
   std::vector<std::uint64_t> peakResidentBytes;  ///< Per rank.
   std::vector<std::uint64_t> loadBytesSent;      ///< Per rank: cells sent while distributing the mesh.
   std::vector<std::uint64_t> compositeBytesSent; ///< Per rank: binary swap and gather, all frames.
+  distributed::LoadSteps loadSteps;  ///< The steps of times.load in a distributed job (the slowest rank's each).
 };
 
 /// The camera the scene asks for, framing the mesh when the scene gives no position: the mesh lies
