@@ -80,10 +80,11 @@ class MeshAssembler::NodeIndex {
   NodeIndex(bool byId, std::size_t totalNodes, std::int64_t minId, std::int64_t maxId) : minId_(minId) {
     const std::size_t capacity = totalNodes + totalNodes / 2 + 16;
     if (byId) {
-      const auto range = static_cast<std::uint64_t>(maxId - minId) + 1;
       const std::uint64_t hashBytes = capacity * (sizeof(std::int64_t) + sizeof(mesh::NodeId));
-      if (maxId >= minId && range * sizeof(mesh::NodeId) <= hashBytes)
-        dense_.assign(static_cast<std::size_t>(range), kNoNode);
+      // Unsigned arithmetic: any two int64 ids are at most 2^64 - 1 apart.
+      const std::uint64_t span = static_cast<std::uint64_t>(maxId) - static_cast<std::uint64_t>(minId);
+      if (maxId >= minId && span < hashBytes / sizeof(mesh::NodeId))
+        dense_.assign(static_cast<std::size_t>(span) + 1, kNoNode);
       else
         ids_ = std::make_unique<FlatNodeMap<std::int64_t>>(capacity);
     } else {
@@ -92,7 +93,7 @@ class MeshAssembler::NodeIndex {
   }
   mesh::NodeId& slotOfId(std::int64_t id) {
     if (!dense_.empty()) {
-      const auto at = static_cast<std::uint64_t>(id - minId_);
+      const std::uint64_t at = static_cast<std::uint64_t>(id) - static_cast<std::uint64_t>(minId_);
       if (id < minId_ || at >= dense_.size()) throw InternalError("mesh assembly: node id outside the declared range");
       return dense_[static_cast<std::size_t>(at)];
     }
