@@ -167,6 +167,28 @@ std::vector<Vec3f> gatherCentroids(const Share& share, std::uint64_t globalCells
   return points;
 }
 
+/// mesh::cellBounds inlined for the two per-cell passes of a load (routing, classification), where
+/// the out-of-line call with its Eigen min/max was a tenth of the load's instructions. The same
+/// min and max in the same order, so the same box.
+Bounds3f boxOfCell(const mesh::HexMesh& m, const mesh::Hex& cell) {
+  const Vec3f& first = m.points[cell[0]];
+  float lx = first.x(), ly = first.y(), lz = first.z();
+  float ux = lx, uy = ly, uz = lz;
+  for (std::size_t k = 1; k < 8; ++k) {
+    const Vec3f& p = m.points[cell[k]];
+    lx = std::min(lx, p.x());
+    ly = std::min(ly, p.y());
+    lz = std::min(lz, p.z());
+    ux = std::max(ux, p.x());
+    uy = std::max(uy, p.y());
+    uz = std::max(uz, p.z());
+  }
+  Bounds3f box;
+  box.lower = Vec3f(lx, ly, lz);
+  box.upper = Vec3f(ux, uy, uz);
+  return box;
+}
+
 // ---- cell messages -------------------------------------------------------------------------
 //
 // A message to one rank holds, for each piece of the sender's share with cells for that rank, a
@@ -182,7 +204,7 @@ CellRoutes routeShare(const Share& share, const parallel::KdDecomposition& kd, d
   routes.reserve(share.pieces.size());
   for (const mesh::HexMesh& piece : share.pieces)
     routes.push_back(routeCells(
-        kd, piece.cells.size(), [&](std::size_t c) { return mesh::cellBounds(piece, piece.cells[c]); }, margin));
+        kd, piece.cells.size(), [&](std::size_t c) { return boxOfCell(piece, piece.cells[c]); }, margin));
   return routes;
 }
 
@@ -433,7 +455,7 @@ LocalDomain loadDomain(const ShareSource& input, const MarginRule& marginRule, C
   std::uint64_t owned = 0;
   for (std::size_t c = 0; c < domain.mesh.cells.size(); ++c) {
     const mesh::Hex& h = domain.mesh.cells[c];
-    if (boxesOverlap(core, mesh::cellBounds(domain.mesh, h)))
+    if (boxesOverlap(core, boxOfCell(domain.mesh, h)))
       for (const mesh::NodeId n : h) domain.trustedNodes[n] = 1;
     if (kd.locate(mesh::cellCentroid(domain.mesh, h)) == rank) {
       domain.ownedCells[c] = 1;
