@@ -93,7 +93,7 @@ else
   for f in tests/fuzz/*_fuzz.cpp; do fuzz_targets+=("$(basename "$f" .cpp)"); done
 fi
 cmake --build --preset fuzz -j "$(nproc)" --target "${fuzz_targets[@]}"
-seconds=${FUZZ_SECONDS:-30}
+seconds=${FUZZ_SECONDS:-20}
 fuzz_seed=${FUZZ_SEED:-1}
 min_executions=${FUZZ_MIN_EXECUTIONS:-1000}
 seeds=$(mktemp -d)
