@@ -119,7 +119,7 @@ for target in "${fuzz_targets[@]}"; do
     png_fuzz) cp "$seeds"/*.png "$work"/ ;;
     tiff_fuzz) cp "$seeds"/*.tif "$work"/ ;;
     ppm_fuzz) cp "$seeds"/*.ppm "$work"/ ;;
-    exodus_fuzz) cp tests/data/real/*.exo "$work"/ ;;
+    exodus_fuzz) cp tests/data/real/*.exo tests/fuzz/seeds/exodus/* "$work"/ ;;
     cgns_fuzz) cp tests/data/real/*.cgns "$work"/ ;;
     vrfcache_fuzz) cp tests/fuzz/seeds/vrfcache/*.vrfcache "$work"/ ;;
     *) echo "fuzz: $target has no seed rule in tools/test.sh"; exit 1 ;;

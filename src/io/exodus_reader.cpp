@@ -142,6 +142,15 @@ int variableCount(const ExodusFile& file, ex_entity_type type, std::string_view 
 std::size_t timeStepCount(const ExodusFile& file) {
   const std::int64_t steps = ex_inquire_int(file.id(), EX_INQ_TIME);
   if (steps < 0) throwInputError(file.source(), "time steps", "reading the step count failed");
+  // Every step's time value takes at least 4 bytes of the file (a float word): a count past that
+  // is a dimension no data stands behind, and would be allocated before any read fails.
+  std::error_code error;
+  const std::uint64_t size = std::filesystem::file_size(file.source(), error);
+  if (error) throwInputError(file.source(), "", "cannot read the file size (" + error.message() + ")");
+  if (static_cast<std::uint64_t>(steps) > size / 4)
+    throwInputError(file.source(), "time steps",
+                    "declares " + std::to_string(steps) + " time steps; a file of " + std::to_string(size) +
+                        " bytes cannot hold their time values");
   return static_cast<std::size_t>(steps);
 }
 

@@ -182,6 +182,17 @@ TEST(ExodusReader, TruncatedAndForeignFilesGiveOneLineInputErrors) {
   EXPECT_EQ(errorOf([&] { readMesh(cgnsNamedExo); }).rfind(cgnsNamedExo.string() + ": ", 0), 0u);
 }
 
+TEST(ExodusReader, ATimeDimensionLongerThanTheFileIsRefusedBeforeAllocating) {
+  // Found by exodus_fuzz (kept as its seed): a 2,589-byte classic file whose time_step dimension
+  // declares 268,484,704 steps that no variable stores; listing the times allocated 2 GB first.
+  const std::filesystem::path file =
+      std::filesystem::path(VRF_TEST_SOURCE_DIR) / "fuzz" / "seeds" / "exodus" / "time-dimension-without-values.exo";
+  ASSERT_EQ(std::filesystem::file_size(file), 2589u);
+  const std::string expected = file.string() + ": time steps: declares 268484704 time steps; a file of 2589 bytes";
+  EXPECT_EQ(errorOf([&] { exodusTimeValues(file); }).rfind(expected, 0), 0u);
+  EXPECT_EQ(errorOf([&] { readExodus(file, 0, defaultReadLimits()); }).rfind(file.string() + ": ", 0), 0u);
+}
+
 TEST(ExodusReader, AMemoryBudgetBelowTheCoordinatesFailsBeforeReading) {
   ReadLimits tight = defaultReadLimits();
   tight.memoryBudgetBytes = 1000;  // the coordinates alone need 140 * 12 B
