@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_meshes.h"
+
 #include <algorithm>
 #include <random>
 #include <vector>
@@ -23,15 +25,7 @@ namespace vrf::render {
 namespace {
 
 /// A box of n^3 cells whose nodes are jittered by `jitter` of the spacing: curved, non-planar faces.
-mesh::HexMesh jitteredBox(int n, double jitter) {
-  gen::GenerateOptions g;
-  g.flow = "linear";
-  g.parameters["J0"] = "0,1,0,0,0,0,0,0,0";
-  g.resolution = std::array<int, 3>{n, n, n};
-  g.jitter = jitter;
-  g.seed = 11;
-  return gen::generateMesh(g);
-}
+mesh::HexMesh jitteredBox(int n, double jitter) { return test::jitteredShearBox(n, jitter, 11); }
 
 field::TrilinearMap doubleMap(const mesh::HexMesh& m, mesh::CellId cell) {
   std::array<Vec3d, 8> x;

@@ -17,15 +17,7 @@ namespace vrf::render {
 namespace {
 
 /// A jittered box [-1,1]^3 with a linear velocity field (its speed is the scalar of scalar mode).
-mesh::HexMesh jitteredBox(int n, double jitter) {
-  gen::GenerateOptions g;
-  g.flow = "linear";
-  g.parameters["J0"] = "0,1,0,0,0,0,0,0,0";
-  g.resolution = std::array<int, 3>{n, n, n};
-  g.jitter = jitter;
-  g.seed = 3;
-  return gen::generateMesh(g);
-}
+mesh::HexMesh jitteredBox(int n, double jitter) { return test::jitteredShearBox(n, jitter, 3); }
 
 SceneDesc scalarScene(double opacity, double unitDistance) {
   SceneDesc s = parseScene(R"({"input": "unused.vtu", "model": "scalar"})", "test");

@@ -31,4 +31,14 @@ mesh::HexMesh abcBox(int resolution, double jitter) {
   return m;
 }
 
+mesh::HexMesh jitteredShearBox(int n, double jitter, std::uint64_t seed) {
+  gen::GenerateOptions g;
+  g.flow = "linear";
+  g.parameters["J0"] = "0,1,0,0,0,0,0,0,0";
+  g.resolution = std::array<int, 3>{n, n, n};
+  g.jitter = jitter;
+  g.seed = seed;
+  return gen::generateMesh(g);
+}
+
 }  // namespace vrf::test
