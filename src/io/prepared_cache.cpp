@@ -67,6 +67,16 @@ struct Section {
   const void* data = nullptr;  ///< Writer only: the bytes in memory.
 };
 
+/// The CRC-32 of `size` bytes from the CRCs of its kChecksumBlock-byte blocks, combined in order.
+std::uint32_t combineBlockCrcs(const std::vector<std::uint32_t>& crcs, std::size_t size) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  for (std::size_t b = 0; b < crcs.size(); ++b) {
+    const std::size_t length = std::min(kChecksumBlock, size - b * kChecksumBlock);
+    crc = crc32_combine(crc, crcs[b], static_cast<z_off_t>(length));
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
 /// CRC-32 (zlib's polynomial) of `size` bytes, in parallel blocks combined in order: the same
 /// value for any thread count.
 std::uint32_t blockCrc(const void* data, std::size_t size) {
@@ -80,12 +90,7 @@ std::uint32_t blockCrc(const void* data, std::size_t size) {
       crcs[b] = static_cast<std::uint32_t>(libdeflate_crc32(0, source, length));
     }
   });
-  uLong crc = crc32(0L, Z_NULL, 0);
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t length = std::min(kChecksumBlock, size - b * kChecksumBlock);
-    crc = crc32_combine(crc, crcs[b], static_cast<z_off_t>(length));
-  }
-  return static_cast<std::uint32_t>(crc);
+  return combineBlockCrcs(crcs, size);
 }
 
 // --- header encoding: little-endian fixed-width fields, strings as u32 length + bytes --------
@@ -369,10 +374,7 @@ void readSection(const ReadCacheBytes& read, const Section& s, std::vector<T>& o
                                          offset / sizeof(T), nodes);
     }
   });
-  uLong crc = crc32(0L, Z_NULL, 0);
-  for (std::size_t b = 0; b < blocks; ++b)
-    crc = crc32_combine(crc, crcs[b], static_cast<z_off_t>(std::min(kChecksumBlock, size - b * kChecksumBlock)));
-  if (static_cast<std::uint32_t>(crc) != s.crc)
+  if (combineBlockCrcs(crcs, size) != s.crc)
     throwInputError(source, std::string(kindName(s.kind)) + (s.name.empty() ? "" : " '" + s.name + "'"),
                     "checksum mismatch (the cache is corrupt)");
   // Node ids index the points: one out of range would read outside them.
