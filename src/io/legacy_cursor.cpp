@@ -9,9 +9,15 @@
 #include <utility>
 
 #include "vrf/core/error.h"
+#include "vrf/core/huge_pages.h"
+#include "vrf/core/parallel.h"
 
 namespace vrf::io::legacy {
 namespace {
+
+/// Values per chunk of a parallel binary decode: large enough that a chunk's work dwarfs its
+/// scheduling, small enough that a 10^7-value block spreads over every thread.
+constexpr std::size_t kDecodeGrain = std::size_t{1} << 16;
 
 constexpr bool isSpace(char c) {
   return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
@@ -35,12 +41,6 @@ std::string quoted(std::string_view token) {
   return "'" + shown + "'";
 }
 
-template <std::size_t N>
-std::uint64_t loadBigEndian(const unsigned char* p) {
-  std::uint64_t value = 0;
-  for (std::size_t i = 0; i < N; ++i) value = (value << 8) | p[i];
-  return value;
-}
 
 /// Converts one decoded value to the requested element type.
 template <class T, class V>
@@ -97,8 +97,20 @@ std::string decodeName(std::string_view encoded) {
   return decoded;
 }
 
-Cursor::Cursor(std::string_view bytes, std::string_view source, bool binary)
-    : bytes_(bytes), source_(source), binary_(binary) {}
+Cursor::Cursor(std::string_view bytes, std::string_view source, bool binary, const MappedFile* mapping)
+    : bytes_(bytes), source_(source), binary_(binary), mapping_(mapping) {}
+
+void Cursor::charge(std::uint64_t bytes, std::size_t placePos, std::string_view what) const {
+  if (!memory_) return;
+  // The place is a line count from the file's start: linear in the offset, and it touches
+  // every page before it (pages a mapped load has handed back), so only a message computes it.
+  const bool fits = memory_->bytes() <= memory_->budget() && bytes <= memory_->budget() - memory_->bytes();
+  memory_->add(bytes, fits ? std::string() : linePlace(placePos), what);
+}
+
+void Cursor::release(std::string_view block) const {
+  if (mapping_ && !block.empty()) mapping_->release(block);
+}
 
 void Cursor::skipWhitespace() {
   while (pos_ < bytes_.size() && isSpace(bytes_[pos_])) ++pos_;
@@ -271,12 +283,16 @@ T Cursor::parseAsciiValue(const LegacyType& type, std::uint64_t index, std::uint
 }
 
 template <class T>
-void Cursor::decodeBinary(const LegacyType& type, std::uint64_t count, std::vector<T>& out) {
+void Cursor::decodeBinary(const LegacyType& type, std::span<T> out) const {
   const auto* p = reinterpret_cast<const unsigned char*>(bytes_.data() + pos_);
-  const auto n = static_cast<std::size_t>(count);
-  out.resize(n);
   const auto decodeAll = [&](std::size_t size, auto decode) {
-    for (std::size_t i = 0; i < n; ++i) out[i] = convertValue<T>(decode(p + i * size));
+    // Large blocks (points, connectivity, fields of 10^7 nodes) decode in parallel; each value
+    // depends on its own bytes only, so the result is the same for any thread count.
+    // Each chunk's bytes go back to the mapping once decoded: a block is never resident whole.
+    parallelForChunks(out.size(), kDecodeGrain, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) out[i] = convertValue<T>(decode(p + i * size));
+      release(bytes_.substr(pos_ + begin * size, (end - begin) * size));
+    });
   };
   switch (type.type) {
     case ScalarType::Int8:
@@ -320,28 +336,58 @@ std::vector<T> Cursor::readValues(const LegacyType& type, std::uint64_t count, s
   if (count == 0) return values;  // VTK reads nothing, not even the newline, for empty arrays.
   if (!binary_) {
     checkAsciiSize(count, what);
-    if (memory_) memory_->add(saturatingProduct(count, sizeof(T)), linePlace(tokenStart_), std::string(what));
+    charge(saturatingProduct(count, sizeof(T)), tokenStart_, what);
     values.reserve(static_cast<std::size_t>(count));
     for (std::uint64_t i = 0; i < count; ++i) values.push_back(parseAsciiValue<T>(type, i, count, what));
     return values;
   }
   enterBinaryBlock(what);
-  if (type.bit) {
-    const std::uint64_t bytes = count / 8 + (count % 8 != 0 ? 1 : 0);
-    checkBinarySize(bytes, 1, what);
-    if (memory_) memory_->add(saturatingProduct(count, sizeof(T)), linePlace(tokenStart_), std::string(what));
-    values.resize(static_cast<std::size_t>(count));
-    const auto* p = reinterpret_cast<const unsigned char*>(bytes_.data() + pos_);
-    for (std::size_t i = 0; i < values.size(); ++i)
-      values[i] = static_cast<T>((p[i / 8] >> (7 - i % 8)) & 1u);
-    pos_ += static_cast<std::size_t>(bytes);
-    return values;
-  }
-  checkBinarySize(count, type.binarySize, what);
-  if (memory_) memory_->add(saturatingProduct(count, sizeof(T)), linePlace(tokenStart_), std::string(what));
-  decodeBinary(type, count, values);
-  pos_ += static_cast<std::size_t>(count) * type.binarySize;
+  const std::uint64_t bytes = type.bit ? count / 8 + (count % 8 != 0 ? 1 : 0) : count;
+  checkBinarySize(bytes, type.bit ? 1 : type.binarySize, what);
+  charge(saturatingProduct(count, sizeof(T)), tokenStart_, what);
+  resizeInHugePages(values, static_cast<std::size_t>(count));
+  decodeBinaryBlock(type, std::span<T>(values));
   return values;
+}
+
+template <class T>
+void Cursor::readValuesInto(const LegacyType& type, std::uint64_t count,
+                            const std::function<std::span<T>(std::size_t)>& allocate, std::string_view what) {
+  if (count == 0) return;  // as readValues: nothing read
+  if (!binary_) {
+    checkAsciiSize(count, what);
+    charge(saturatingProduct(count, sizeof(T)), tokenStart_, what);
+    const std::span<T> out = allocate(static_cast<std::size_t>(count));
+    for (std::uint64_t i = 0; i < count; ++i)
+      out[static_cast<std::size_t>(i)] = parseAsciiValue<T>(type, i, count, what);
+    return;
+  }
+  enterBinaryBlock(what);
+  const std::uint64_t bytes = type.bit ? count / 8 + (count % 8 != 0 ? 1 : 0) : count;
+  checkBinarySize(bytes, type.bit ? 1 : type.binarySize, what);
+  charge(saturatingProduct(count, sizeof(T)), tokenStart_, what);
+  decodeBinaryBlock(type, allocate(static_cast<std::size_t>(count)));
+}
+
+template <class T>
+void Cursor::decodeBinaryBlock(const LegacyType& type, std::span<T> out) {
+  if (type.bit) {
+    const auto* p = reinterpret_cast<const unsigned char*>(bytes_.data() + pos_);
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<T>((p[i / 8] >> (7 - i % 8)) & 1u);
+    pos_ += out.size() / 8 + (out.size() % 8 != 0 ? 1 : 0);
+    return;
+  }
+  decodeBinary(type, out);
+  pos_ += out.size() * type.binarySize;
+}
+
+std::string_view Cursor::readBinaryBlock(const LegacyType& type, std::uint64_t count, std::string_view what) {
+  if (count == 0) return {};
+  enterBinaryBlock(what);
+  checkBinarySize(count, type.binarySize, what);
+  const std::string_view block = bytes_.substr(pos_, static_cast<std::size_t>(count) * type.binarySize);
+  pos_ += block.size();
+  return block;
 }
 
 void Cursor::skipStrings(std::uint64_t count, std::string_view what) {
@@ -380,6 +426,8 @@ void Cursor::skipStrings(std::uint64_t count, std::string_view what) {
 }
 
 template std::vector<float> Cursor::readValues<float>(const LegacyType&, std::uint64_t, std::string_view);
+template void Cursor::readValuesInto<float>(const LegacyType&, std::uint64_t,
+                                            const std::function<std::span<float>(std::size_t)>&, std::string_view);
 template std::vector<std::int64_t> Cursor::readValues<std::int64_t>(const LegacyType&, std::uint64_t,
                                                                     std::string_view);
 

@@ -119,7 +119,7 @@ mesh::HexMesh readMeshUnvalidated(const std::filesystem::path& path, std::string
     return parseVtkXmlStructured(bytes, path.string(), limits.memoryBudgetBytes);
   }
   bool binary = false;
-  mesh::HexMesh mesh = parseVtkLegacy(bytes, path.string(), &binary, limits.memoryBudgetBytes);
+  mesh::HexMesh mesh = parseVtkLegacy(bytes, path.string(), &binary, limits.memoryBudgetBytes, &file);
   if (format) *format = binary ? "vtk-legacy-binary" : "vtk-legacy-ascii";
   return mesh;
 }

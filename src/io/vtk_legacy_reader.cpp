@@ -1,6 +1,8 @@
 #include "vrf/io/vtk_legacy_reader.h"
 
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <map>
 #include <limits>
 #include <optional>
@@ -11,7 +13,10 @@
 #include "legacy_cursor.h"
 #include "legacy_structured.h"
 #include "vrf/core/error.h"
+#include "vrf/core/huge_pages.h"
+#include "vrf/core/parallel.h"
 #include "vrf/mesh/mesh_builder.h"
+#include "vrf/mesh/vtk_cell_type.h"
 
 namespace vrf::io {
 namespace {
@@ -29,6 +34,58 @@ struct CellBlock {
   std::vector<std::int64_t> connectivity;
   std::uint64_t cells() const { return offsets.empty() ? 0 : offsets.size() - 1; }
 };
+
+/// Nodes of a hexahedron, and its VTK type code: the layout the fast paths below read.
+constexpr std::uint64_t kHexNodes = 8;
+constexpr int kHexahedron = static_cast<int>(mesh::VtkCellType::Hexahedron);
+
+/// The value of an N-byte big-endian integer, or -1 for an unsigned one past int64 (no count or
+/// node id of a readable mesh is negative, so -1 reads as "not regular").
+template <std::size_t N, bool Signed>
+std::int64_t loadInteger(const unsigned char* p) {
+  const std::uint64_t raw = legacy::loadBigEndian<N>(p);
+  if constexpr (Signed) {
+    if constexpr (N == 8) return static_cast<std::int64_t>(raw);
+    // Sign-extend from N bytes.
+    constexpr unsigned kShift = 64 - 8 * N;
+    return static_cast<std::int64_t>(raw << kShift) >> kShift;
+  } else {
+    return raw > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()) ? -1 : static_cast<std::int64_t>(raw);
+  }
+}
+
+/// True if keep(i, value) holds for the value of every integer i of a BINARY block of `type`,
+/// checked in parallel chunks (keep may also store the value: each i is visited once). Each
+/// chunk's bytes are handed back to the cursor's mapping once read, so a block of 10^8 ids is
+/// never resident whole.
+template <class Keep>
+bool everyInteger(const Cursor& cursor, const LegacyType& type, std::string_view block, const Keep& keep) {
+  std::atomic<bool> regular = true;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(block.data());
+  const auto run = [&](auto load, std::size_t size) {
+    parallelForChunks(block.size() / size, std::size_t{1} << 16, [&](std::size_t begin, std::size_t end) {
+      if (!regular.load(std::memory_order_relaxed)) return;
+      for (std::size_t i = begin; i < end; ++i)
+        if (!keep(i, load(bytes + i * size))) {
+          regular.store(false, std::memory_order_relaxed);
+          return;
+        }
+      cursor.release(block.substr(begin * size, (end - begin) * size));
+    });
+  };
+  switch (type.type) {
+    case ScalarType::Int8: run(loadInteger<1, true>, 1); break;
+    case ScalarType::UInt8: run(loadInteger<1, false>, 1); break;
+    case ScalarType::Int16: run(loadInteger<2, true>, 2); break;
+    case ScalarType::UInt16: run(loadInteger<2, false>, 2); break;
+    case ScalarType::Int32: run(loadInteger<4, true>, 4); break;
+    case ScalarType::UInt32: run(loadInteger<4, false>, 4); break;
+    case ScalarType::Int64: run(loadInteger<8, true>, 8); break;
+    case ScalarType::UInt64: run(loadInteger<8, false>, 8); break;
+    default: return false;  // floating or bit: not node ids
+  }
+  return regular.load();
+}
 
 /// Which attribute section is being read.
 enum class Section { None, Point, Cell };
@@ -51,8 +108,9 @@ std::vector<float> expandSymmetricTensors(const std::vector<float>& six) {
 /// Parses the whole file into points, cells and arrays, then hands them to MeshBuilder.
 class LegacyParser {
  public:
-  LegacyParser(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes)
-      : cursor_(bytes, source), source_(source), memory_(memoryBudgetBytes, source) {
+  LegacyParser(std::string_view bytes, const std::string& source, std::uint64_t memoryBudgetBytes,
+               const MappedFile* mapping)
+      : cursor_(bytes, source, false, mapping), source_(source), memory_(memoryBudgetBytes, source) {
     // The file's bytes are held while it is parsed; the points are held twice while converted.
     memory_.add(bytes.size(), "", "the file");
     cursor_.setMemoryEstimate(&memory_);
@@ -128,11 +186,18 @@ class LegacyParser {
     if (havePoints_) cursor_.fail("second POINTS section");
     const std::uint64_t count = cursor_.readCount("POINTS count");
     const LegacyType type = readType("POINTS");
-    const std::vector<float> xyz = cursor_.readValues<float>(type, checkedProduct(count, 3), "POINTS");
+    const std::uint64_t values = checkedProduct(count, 3);
+    // Decoded straight into the points (Vec3f is three packed floats), sized only once the
+    // count has been checked against the file and the budget: no second copy.
+    static_assert(sizeof(Vec3f) == 3 * sizeof(float));
+    cursor_.readValuesInto<float>(
+        type, values,
+        [&](std::size_t n) {
+          resizeInHugePages(points_, n / 3);
+          return std::span<float>(points_.data()->data(), n);
+        },
+        "POINTS");
     skipMetadata(3);
-    memory_.add(xyz.size() * sizeof(float), cursor_.linePlace(cursor_.lastTokenStart()), "converting POINTS");
-    points_.resize(xyz.size() / 3);
-    for (std::size_t i = 0; i < points_.size(); ++i) points_[i] = Vec3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     havePoints_ = true;
   }
 
@@ -142,10 +207,11 @@ class LegacyParser {
     const std::uint64_t first = cursor_.readCount("CELLS count");
     const std::uint64_t second = cursor_.readCount("CELLS size");
     // The 5.1 layout announces itself with an OFFSETS array; earlier files hold "k id..." records.
-    if (cursor_.peekKeyword("OFFSETS"))
-      readOffsetCells(first, second);
-    else if (first > 0 || second > 0)
-      readClassicCells(first, second);
+    if (cursor_.peekKeyword("OFFSETS")) {
+      if (!readRegularOffsetHexahedra(first, second)) readOffsetCells(first, second);
+    } else if (first > 0 || second > 0) {
+      if (!readRegularClassicHexahedra(first, second)) readClassicCells(first, second);
+    }
     haveCells_ = true;
     checkCellTypeCount();
   }
@@ -208,6 +274,102 @@ class LegacyParser {
                                         " does not match the CONNECTIVITY size " + std::to_string(connectivityCount));
   }
 
+  // ---- fast paths: BINARY hexahedra -----------------------------------------------------------
+  // A large mesh is nearly always hexahedra only, in one of two regular layouts. These read it
+  // straight into hexes_ (32 bytes per cell, checked against the points), in parallel, instead
+  // of int64 copies of the whole CELLS block (72 bytes per cell) and one addCell per cell. They
+  // return false, with the read position and the charges as they were, on anything else or on
+  // any defect: the general path then reads the block and reports the first problem, so
+  // messages do not depend on them.
+
+  /// 5.1 layout: OFFSETS 0, 8, 16, ... and CONNECTIVITY of 8 ids per cell.
+  bool readRegularOffsetHexahedra(std::uint64_t offsetCount, std::uint64_t connectivityCount) {
+    if (!cursor_.binary() || !havePoints_ || offsetCount < 2 || connectivityCount / kHexNodes != offsetCount - 1 ||
+        connectivityCount % kHexNodes != 0)
+      return false;
+    const std::size_t restart = cursor_.position();
+    const MemoryEstimate charged = memory_;
+    try {
+      cursor_.requireToken("OFFSETS");
+      const LegacyType offsetType = readIntegerType("OFFSETS");
+      const std::string_view offsets = cursor_.readBinaryBlock(offsetType, offsetCount, "OFFSETS");
+      if (everyInteger(cursor_, offsetType, offsets, [](std::size_t i, std::int64_t value) {
+            return value == static_cast<std::int64_t>(kHexNodes * i);
+          })) {
+        skipMetadata(1);
+        if (equalsIgnoreCase(cursor_.requireToken("CONNECTIVITY"), "CONNECTIVITY")) {
+          const LegacyType idType = readIntegerType("CONNECTIVITY");
+          const std::string_view ids = cursor_.readBinaryBlock(idType, connectivityCount, "CONNECTIVITY");
+          if (readHexIds(idType, ids, offsetCount - 1)) {
+            skipMetadata(1);
+            return true;
+          }
+        }
+      }
+    } catch (const InputError&) {
+    }
+    return giveUp(restart, charged);
+  }
+
+  /// Classic layout: records "8 id0 ... id7" as int32.
+  bool readRegularClassicHexahedra(std::uint64_t cells, std::uint64_t size) {
+    static constexpr LegacyType kInt32{ScalarType::Int32, 4, false};
+    if (!cursor_.binary() || !havePoints_ || cells == 0 || size / (kHexNodes + 1) != cells ||
+        size % (kHexNodes + 1) != 0)
+      return false;
+    const std::size_t restart = cursor_.position();
+    const MemoryEstimate charged = memory_;
+    try {
+      const std::string_view records = cursor_.readBinaryBlock(kInt32, size, "CELLS");
+      cursor_.charge(saturatingProduct(cells, sizeof(mesh::Hex)), cellsPos_, "CELLS");
+      resizeInHugePages(hexes_, static_cast<std::size_t>(cells));
+      const std::int64_t pointCount = static_cast<std::int64_t>(points_.size());
+      if (everyInteger(cursor_, kInt32, records, [&](std::size_t i, std::int64_t value) {
+            const std::size_t cell = i / (kHexNodes + 1);
+            const std::size_t slot = i % (kHexNodes + 1);
+            if (slot == 0) return value == static_cast<std::int64_t>(kHexNodes);
+            if (value < 0 || value >= pointCount) return false;
+            hexes_[cell][slot - 1] = static_cast<mesh::NodeId>(value);
+            return true;
+          }))
+        return true;
+    } catch (const InputError&) {
+    }
+    return giveUp(restart, charged);
+  }
+
+  /// Decodes `cells` x 8 node ids into hexes_, each checked against the points.
+  bool readHexIds(const LegacyType& type, std::string_view ids, std::uint64_t cells) {
+    cursor_.charge(saturatingProduct(cells, sizeof(mesh::Hex)), cellsPos_, "CONNECTIVITY");
+    resizeInHugePages(hexes_, static_cast<std::size_t>(cells));
+    const std::int64_t pointCount = static_cast<std::int64_t>(points_.size());
+    return everyInteger(cursor_, type, ids, [&](std::size_t i, std::int64_t value) {
+      if (value < 0 || value >= pointCount) return false;
+      hexes_[i / kHexNodes][i % kHexNodes] = static_cast<mesh::NodeId>(value);
+      return true;
+    });
+  }
+
+  /// A fast path's way out: nothing kept, nothing charged, the block to be read again.
+  bool giveUp(std::size_t restart, const MemoryEstimate& charged) {
+    std::vector<mesh::Hex>().swap(hexes_);
+    memory_ = charged;
+    cursor_.rewind(restart);
+    return false;
+  }
+
+  /// hexes_ as the general path's offsets and connectivity (a file whose CELL_TYPES turned out
+  /// not to be all hexahedra: voxels, say, which the builder reorders).
+  void expandHexes() {
+    cells_.offsets.resize(hexes_.size() + 1);
+    cells_.connectivity.resize(hexes_.size() * kHexNodes);
+    for (std::size_t cell = 0; cell <= hexes_.size(); ++cell)
+      cells_.offsets[cell] = static_cast<std::int64_t>(cell * kHexNodes);
+    for (std::size_t cell = 0; cell < hexes_.size(); ++cell)
+      for (std::size_t k = 0; k < kHexNodes; ++k) cells_.connectivity[cell * kHexNodes + k] = hexes_[cell][k];
+    std::vector<mesh::Hex>().swap(hexes_);
+  }
+
   void readCellTypes() {
     static constexpr LegacyType kInt32{ScalarType::Int32, 4, false};
     if (haveCellTypes_) cursor_.fail("second CELL_TYPES section");
@@ -226,12 +388,15 @@ class LegacyParser {
   }
 
   void checkCellTypeCount() const {
-    if (haveCells_ && haveCellTypes_ && cells_.cells() != cellTypes_.size())
+    if (haveCells_ && haveCellTypes_ && declaredCells() != cellTypes_.size())
       cursor_.failAtLine(cellTypesPos_, "CELL_TYPES declares " + std::to_string(cellTypes_.size()) +
-                                            " cells but CELLS declares " + std::to_string(cells_.cells()));
+                                            " cells but CELLS declares " + std::to_string(declaredCells()));
   }
 
-  std::uint64_t cellCount() const { return haveCells_ ? cells_.cells() : cellTypes_.size(); }
+  /// Cells the CELLS section declared, whichever path read it.
+  std::uint64_t declaredCells() const { return hexes_.empty() ? cells_.cells() : hexes_.size(); }
+
+  std::uint64_t cellCount() const { return haveCells_ ? declaredCells() : cellTypes_.size(); }
 
   // ---- attributes --------------------------------------------------------------------------
 
@@ -456,13 +621,19 @@ class LegacyParser {
     const std::size_t end = cursor_.position();
     if (!havePoints_) cursor_.failAtLine(end, "missing POINTS section");
     if (haveCells_ && !haveCellTypes_)
-      cursor_.failAtLine(cellsPos_, "missing CELL_TYPES section for the " + std::to_string(cells_.cells()) +
+      cursor_.failAtLine(cellsPos_, "missing CELL_TYPES section for the " + std::to_string(declaredCells()) +
                                         " cells declared here");
     if (haveCellTypes_ && !haveCells_)
       cursor_.failAtLine(cellTypesPos_, "missing CELLS section for the " + std::to_string(cellTypes_.size()) +
                                             " cell types declared here");
     mesh::MeshBuilder builder(source_);
     builder.setPoints(std::move(points_));
+    if (!hexes_.empty()) {
+      if (std::all_of(cellTypes_.begin(), cellTypes_.end(), [](std::uint8_t type) { return type == kHexahedron; }))
+        builder.setHexahedra(std::move(hexes_));
+      else
+        expandHexes();
+    }
     builder.reserveCells(cells_.cells());
     const std::span<const std::int64_t> ids(cells_.connectivity);
     for (std::size_t cell = 0; cell < cells_.cells(); ++cell) {
@@ -487,6 +658,7 @@ class LegacyParser {
   std::vector<Vec3f> points_;
   bool havePoints_ = false;
   CellBlock cells_;
+  std::vector<mesh::Hex> hexes_;  ///< The fast paths' cells (then cells_ stays empty).
   bool haveCells_ = false;
   std::size_t cellsPos_ = 0;
   std::vector<std::uint8_t> cellTypes_;
@@ -506,8 +678,8 @@ class LegacyParser {
 }  // namespace
 
 mesh::HexMesh parseVtkLegacy(std::string_view bytes, const std::string& source, bool* isBinary,
-                             std::uint64_t memoryBudgetBytes) {
-  return LegacyParser(bytes, source, memoryBudgetBytes).parse(isBinary);
+                             std::uint64_t memoryBudgetBytes, const MappedFile* mapping) {
+  return LegacyParser(bytes, source, memoryBudgetBytes, mapping).parse(isBinary);
 }
 
 }  // namespace vrf::io

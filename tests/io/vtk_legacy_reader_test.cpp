@@ -5,18 +5,23 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numeric>
+#include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "support/error_capture.h"
 #include "vrf/core/atomic_file.h"
 #include "vrf/core/error.h"
+#include "vrf/core/parallel.h"
 #include "vrf/mesh/mesh_validation.h"
 
 namespace vrf::io {
@@ -480,6 +485,215 @@ TEST(VtkLegacyReaderLimits, MemoryBudgetStopsTheBlockThatPassesIt) {
   }();
   EXPECT_EQ(message.rfind("cube.vtk: line 5: POINTS brings the read to an estimated ", 0), 0u) << message;
   EXPECT_NE(message.find(describeBytes(text.size() + 96)), std::string::npos) << message;
+}
+
+// ---- BINARY hexahedra fast paths ----------------------------------------------------------------
+// Large BINARY hex meshes are decoded in parallel straight into the cells (no int64 copies of the
+// CELLS block). ASCII files always take the general path, so the ASCII form of the same mesh is
+// the reference: every fast-path file must read to the same mesh, bit for bit, or to the same
+// error, for any thread count.
+
+namespace fast_path {
+
+/// A jittered nx x ny x nz block of hexahedra with shuffled node numbers and a velocity per node:
+/// enough values (> 2^16 per block) for the decode to run in several parallel chunks.
+struct BlockMesh {
+  std::vector<float> xyz;
+  std::vector<std::array<std::int64_t, 8>> cells;
+  std::vector<float> velocity;
+  std::vector<int> types;
+};
+
+BlockMesh blockMesh(int nx, int ny, int nz) {
+  BlockMesh m;
+  std::mt19937 random(20261218);
+  std::uniform_real_distribution<float> jitter(-0.2f, 0.2f);
+  const int nodes = (nx + 1) * (ny + 1) * (nz + 1);
+  std::vector<std::int64_t> label(static_cast<std::size_t>(nodes));
+  std::iota(label.begin(), label.end(), 0);
+  std::shuffle(label.begin(), label.end(), random);
+  m.xyz.resize(static_cast<std::size_t>(nodes) * 3);
+  m.velocity.resize(m.xyz.size());
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        const auto n = static_cast<std::size_t>(label[static_cast<std::size_t>((k * (ny + 1) + j) * (nx + 1) + i)]);
+        m.xyz[3 * n] = static_cast<float>(i) + jitter(random);
+        m.xyz[3 * n + 1] = static_cast<float>(j) + jitter(random);
+        m.xyz[3 * n + 2] = static_cast<float>(k) + jitter(random);
+        for (int c = 0; c < 3; ++c) m.velocity[3 * n + static_cast<std::size_t>(c)] = jitter(random);
+      }
+  const auto node = [&](int i, int j, int k) {
+    return label[static_cast<std::size_t>((k * (ny + 1) + j) * (nx + 1) + i)];
+  };
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        m.cells.push_back({node(i, j, k), node(i + 1, j, k), node(i + 1, j + 1, k), node(i, j + 1, k),
+                           node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)});
+  m.types.assign(m.cells.size(), 12);
+  return m;
+}
+
+std::string shortest(float value) {
+  std::array<char, 32> text{};
+  const auto end = std::to_chars(text.data(), text.data() + text.size(), value).ptr;
+  return std::string(text.data(), end);
+}
+
+std::string ascii(const BlockMesh& m) {
+  std::string s = kAsciiHeader;
+  const auto put = [&s](std::string_view text) { s.append(text); };
+  put("POINTS ");
+  put(std::to_string(m.xyz.size() / 3));
+  put(" float\n");
+  for (float v : m.xyz) {
+    put(shortest(v));
+    put(" ");
+  }
+  put("\nCELLS ");
+  put(std::to_string(m.cells.size()));
+  put(" ");
+  put(std::to_string(m.cells.size() * 9));
+  put("\n");
+  for (const auto& cell : m.cells) {
+    put("8");
+    for (std::int64_t id : cell) {
+      put(" ");
+      put(std::to_string(id));
+    }
+    put("\n");
+  }
+  put("CELL_TYPES ");
+  put(std::to_string(m.types.size()));
+  put("\n");
+  for (int type : m.types) {
+    put(std::to_string(type));
+    put("\n");
+  }
+  put("POINT_DATA ");
+  put(std::to_string(m.xyz.size() / 3));
+  put("\nVECTORS velocity float\n");
+  for (float v : m.velocity) {
+    put(shortest(v));
+    put(" ");
+  }
+  put("\n");
+  return s;
+}
+
+enum class Layout { Classic, Offsets64, Offsets32 };
+
+std::string binary(const BlockMesh& m, Layout layout) {
+  BigEndianFile f;
+  f.text("# vtk DataFile Version 5.1\nblock\nBINARY\nDATASET UNSTRUCTURED_GRID\n");
+  f.text("POINTS " + std::to_string(m.xyz.size() / 3) + " float\n").values(m.xyz).text("\n");
+  const std::string cells = std::to_string(m.cells.size());
+  if (layout == Layout::Classic) {
+    std::vector<std::int32_t> records;
+    for (const auto& cell : m.cells) {
+      records.push_back(8);
+      for (std::int64_t id : cell) records.push_back(static_cast<std::int32_t>(id));
+    }
+    f.text("CELLS " + cells + " " + std::to_string(records.size()) + "\n").values(records).text("\n");
+  } else {
+    std::vector<std::int64_t> offsets;
+    std::vector<std::int64_t> ids;
+    for (std::size_t c = 0; c <= m.cells.size(); ++c) offsets.push_back(static_cast<std::int64_t>(8 * c));
+    for (const auto& cell : m.cells) ids.insert(ids.end(), cell.begin(), cell.end());
+    f.text("CELLS " + std::to_string(offsets.size()) + " " + std::to_string(ids.size()) + "\n");
+    if (layout == Layout::Offsets64) {
+      f.text("OFFSETS vtktypeint64\n").values(offsets).text("\n");
+      f.text("CONNECTIVITY vtktypeint64\n").values(ids).text("\n");
+    } else {
+      const auto narrow = [](const std::vector<std::int64_t>& wide) {
+        return std::vector<std::int32_t>(wide.begin(), wide.end());
+      };
+      f.text("OFFSETS vtktypeint32\n").values(narrow(offsets)).text("\n");
+      f.text("CONNECTIVITY vtktypeint32\n").values(narrow(ids)).text("\n");
+    }
+  }
+  std::vector<std::int32_t> types(m.types.begin(), m.types.end());
+  f.text("CELL_TYPES " + cells + "\n").values(types).text("\n");
+  f.text("POINT_DATA " + std::to_string(m.xyz.size() / 3) + "\nVECTORS velocity float\n").values(m.velocity).text("\n");
+  return f.bytes();
+}
+
+void expectSameMesh(const mesh::HexMesh& a, const mesh::HexMesh& b) {
+  ASSERT_EQ(a.nodeCount(), b.nodeCount());
+  ASSERT_EQ(a.cellCount(), b.cellCount());
+  EXPECT_EQ(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(Vec3f)), 0);
+  EXPECT_TRUE(a.cells == b.cells);
+  const mesh::DataArray* ua = a.pointData.find("velocity");
+  const mesh::DataArray* ub = b.pointData.find("velocity");
+  ASSERT_NE(ua, nullptr);
+  ASSERT_NE(ub, nullptr);
+  EXPECT_EQ(std::memcmp(ua->values.data(), ub->values.data(), ua->values.size() * sizeof(float)), 0);
+  EXPECT_EQ(ua->values.size(), ub->values.size());
+}
+
+mesh::HexMesh parseWithThreads(const std::string& bytes, int threads) {
+  mesh::HexMesh mesh;
+  runWithThreads(threads, [&] { mesh = parse(bytes); });
+  return mesh;
+}
+
+}  // namespace fast_path
+
+TEST(VtkLegacyFastPath, EveryBinaryHexLayoutReadsTheSameMeshAsAsciiForAnyThreadCount) {
+  using namespace fast_path;
+  const BlockMesh block = blockMesh(40, 30, 20);  // 24,000 cells, 192,000 ids, 79,773 point values
+  const mesh::HexMesh reference = parse(ascii(block));
+  ASSERT_EQ(reference.cellCount(), 24000u);
+  for (Layout layout : {Layout::Classic, Layout::Offsets64, Layout::Offsets32}) {
+    const std::string bytes = binary(block, layout);
+    for (int threads : {1, 2, 3}) {
+      SCOPED_TRACE("layout " + std::to_string(static_cast<int>(layout)) + ", threads " + std::to_string(threads));
+      expectSameMesh(parseWithThreads(bytes, threads), reference);
+    }
+  }
+}
+
+TEST(VtkLegacyFastPath, AVoxelAmongHexahedraIsReorderedAsTheGeneralPathDoes) {
+  using namespace fast_path;
+  BlockMesh block = blockMesh(20, 10, 10);
+  // A voxel's nodes are ordered x fastest: swap 2,3 and 6,7 so the cell is the same box.
+  auto& cell = block.cells[777];
+  std::swap(cell[2], cell[3]);
+  std::swap(cell[6], cell[7]);
+  block.types[777] = 11;
+  const mesh::HexMesh reference = parse(ascii(block));
+  for (Layout layout : {Layout::Classic, Layout::Offsets64, Layout::Offsets32})
+    expectSameMesh(parse(binary(block, layout)), reference);
+  // And the voxel is the box the hexahedron was: its nodes back in hexahedron order.
+  const BlockMesh plain = blockMesh(20, 10, 10);
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(reference.cells[777][k], static_cast<mesh::NodeId>(plain.cells[777][k]));
+}
+
+TEST(VtkLegacyFastPath, DefectsGiveTheGeneralPathsErrors) {
+  using namespace fast_path;
+  const BlockMesh good = blockMesh(40, 30, 20);
+  // A node id past the points in the last cell, a negative one in the first chunk.
+  for (const auto& [cell, slot, id] : {std::tuple{23999, 7, std::int64_t{999999}}, std::tuple{5, 3, std::int64_t{-4}}}) {
+    BlockMesh bad = good;
+    bad.cells[static_cast<std::size_t>(cell)][static_cast<std::size_t>(slot)] = id;
+    const std::string expected = parseError(ascii(bad));
+    ASSERT_NE(expected, test::kNoInputError);
+    EXPECT_NE(expected.find("cell " + std::to_string(cell)), std::string::npos) << expected;
+    for (Layout layout : {Layout::Classic, Layout::Offsets64, Layout::Offsets32})
+      EXPECT_EQ(parseError(binary(bad, layout)), expected);
+  }
+  // Irregular records (a 7-node record, so the general path must find the defect) and a short
+  // block: the general path's messages, unchanged.
+  BigEndianFile f = binaryCube();
+  f.text("CELLS 1 9\n").values<std::int32_t>({7, 0, 1, 2, 3, 4, 5, 6, 7}).text("\n");
+  f.text("CELL_TYPES 1\n").values<std::int32_t>({12}).text("\n");
+  EXPECT_NE(parseError(f.bytes()).find("does not match its 1 records"), std::string::npos) << parseError(f.bytes());
+  BigEndianFile g = binaryCube();
+  g.text("CELLS 2 8\nOFFSETS vtktypeint64\n").values<std::int64_t>({0, 8}).text("\n");
+  g.text("CONNECTIVITY vtktypeint64\n").values<std::int64_t>({0, 1, 2, 3, 4, 5, 6});
+  EXPECT_NE(parseError(g.bytes()).find("CONNECTIVITY needs 8 values of 8 bytes"), std::string::npos)
+      << parseError(g.bytes());
 }
 
 }  // namespace

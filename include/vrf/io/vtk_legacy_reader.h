@@ -28,6 +28,8 @@
 
 namespace vrf::io {
 
+class MappedFile;
+
 /// Parses the bytes of a legacy file. `source` names it in errors. Never allocates more than the
 /// input can justify (declared counts are checked against the bytes left before reserving: ASCII
 /// needs at least 2 bytes per value, BINARY exactly the element size).
@@ -35,7 +37,11 @@ namespace vrf::io {
 /// memory estimate (the file's bytes, then each block's decoded values) before it is decoded:
 /// InputError with the estimate once it passes `memoryBudgetBytes`. Two arrays of one name in
 /// POINT_DATA (or in CELL_DATA) are an InputError naming both lines.
+/// BINARY data decode in parallel, straight into the mesh's arrays; hexahedra in either regular
+/// CELLS layout skip the general path's int64 copies. With `mapping` (the MappedFile `bytes` views)
+/// the pages of each block are handed back once decoded, so a load holds the mesh plus a window.
 mesh::HexMesh parseVtkLegacy(std::string_view bytes, const std::string& source, bool* isBinary = nullptr,
-                             std::uint64_t memoryBudgetBytes = defaultReadLimits().memoryBudgetBytes);
+                             std::uint64_t memoryBudgetBytes = defaultReadLimits().memoryBudgetBytes,
+                             const MappedFile* mapping = nullptr);
 
 }  // namespace vrf::io
