@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "vrf/core/error.h"
-#include "vrf/core/huge_pages.h"
+#include "vrf/core/parallel_first_touch.h"
 #include "vrf/core/parallel.h"
 #include "vrf/field/hex_shape.h"
 #include "vrf/field/velocity_array.h"
@@ -26,7 +26,7 @@ namespace {
 template <typename T>
 void resizeOnce(std::vector<T>& values, std::size_t count) {
   if (values.empty())
-    resizeInHugePages(values, count);
+    resizeInHugePagesTouchedInParallel(values, count);
   else
     values.resize(count);
 }
@@ -100,7 +100,7 @@ struct NodeCounts {
   explicit NodeCounts(const mesh::HexMesh& mesh)
       : blockFirstCell((mesh.nodeCount() + kNodeBlock - 1) / kNodeBlock, mesh.cellCount()),
         blockEndCell(blockFirstCell.size(), 0) {
-    resizeInHugePages(degrees, mesh.nodeCount());
+    resizeInHugePagesTouchedInParallel(degrees, mesh.nodeCount());
     for (std::size_t c = 0; c < mesh.cellCount(); ++c)
       for (const mesh::NodeId n : mesh.cells[c]) {
         ++degrees[n];
@@ -332,9 +332,10 @@ GradientResult computeNodalGradient(const mesh::HexMesh& mesh, const mesh::DataA
   GradientResult result;
   result.gradient.name = std::string(kVelocityGradientName);
   result.gradient.components = 9;
-  // Zero: a node without a valid corner keeps J = 0. In huge pages: at 10^7 nodes this is the
-  // pipeline's largest fresh allocation, and 4 KiB page faults cost seconds on a VM.
-  resizeInHugePages(result.gradient.values, mesh.nodeCount() * 9);
+  // Zero: a node without a valid corner keeps J = 0. In huge pages, first touched by every
+  // thread: at 10^7 nodes this is the pipeline's largest fresh allocation, and the VM's page
+  // faults cost seconds per GiB on one thread.
+  resizeInHugePagesTouchedInParallel(result.gradient.values, mesh.nodeCount() * 9);
   if (kernel == GradientKernel::Auto) {
     const char* forced = std::getenv("VRF_GRADIENT_KERNEL");
     kernel = forced != nullptr && std::strcmp(forced, "portable") == 0 ? GradientKernel::Portable : GradientKernel::Avx2;

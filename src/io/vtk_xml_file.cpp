@@ -16,6 +16,7 @@
 #include "base64.h"
 #include "vrf/core/error.h"
 #include "vrf/core/huge_pages.h"
+#include "vrf/core/parallel_first_touch.h"
 #include "vrf/core/parallel.h"
 #include "vrf/io/mapped_file.h"
 #include "zlib_inflate.h"
@@ -735,7 +736,7 @@ void VtkXmlFile::readFields(pugi::xml_node data, const Expected& expected, bool 
       field.components = static_cast<int>(layout.components);
       field.sourceType = layout.type;
       readFloats(node, layout, expected, sizeof(float), [&](std::size_t count) {
-        resizeInHugePages(field.values, count);
+        resizeInHugePagesTouchedInParallel(field.values, count);
         return field.values.data();
       });
       fields.add(std::move(field));

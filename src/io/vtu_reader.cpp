@@ -11,7 +11,7 @@
 
 #include "base64.h"
 #include "vrf/core/error.h"
-#include "vrf/core/huge_pages.h"
+#include "vrf/core/parallel_first_touch.h"
 #include "vrf/core/scalar_type.h"
 #include "vrf/io/pvtu_reader.h"
 #include "vrf/mesh/mesh_builder.h"
@@ -145,7 +145,7 @@ class VtuParser : private xml::VtkXmlFile {
     static_assert(sizeof(Vec3f) == 3 * sizeof(float), "points are decoded as consecutive floats");
     std::vector<Vec3f> result;
     readFloats(node, layout, {pointCount, "NumberOfPoints"}, 2 * sizeof(float), [&](std::size_t values) {
-      resizeInHugePages(result, values / 3);
+      resizeInHugePagesTouchedInParallel(result, values / 3);
       return result.empty() ? nullptr : result.front().data();
     });
     return result;
@@ -255,24 +255,27 @@ class VtuParser : private xml::VtkXmlFile {
       std::vector<mesh::Hex> hexes;
       xml::ByteSink sink;
       sink.allocate = [&](std::uint64_t) {
-        resizeInHugePages(hexes, static_cast<std::size_t>(cellCount));
+        resizeInHugePagesTouchedInParallel(hexes, static_cast<std::size_t>(cellCount));
         return std::span<std::uint8_t>();
       };
+      static_assert(sizeof(mesh::Hex) == kHexNodes * sizeof(mesh::NodeId), "cells are decoded as consecutive node ids");
       sink.convert = [&](std::uint64_t firstByte, std::span<const std::uint8_t> bytes) {
         visitIntegerType(connectivityLayout.type, [&](auto tag) {
           using T = decltype(tag);
-          const std::uint64_t first = firstByte / sizeof(T);
-          for (std::size_t i = 0; i < bytes.size() / sizeof(T); ++i) {
+          // The cells as one run of node ids (value i of the array is node i % 8 of cell i / 8).
+          mesh::NodeId* out = reinterpret_cast<mesh::NodeId*>(hexes.data()) + firstByte / sizeof(T);
+          const std::size_t count = bytes.size() / sizeof(T);
+          // Every value is stored and checked without a branch (a few instructions per value,
+          // a third of the indexed form's); a chunk with any value out of range marks the file
+          // irregular, and the cells written are then dropped.
+          bool inRange = true;
+          for (std::size_t i = 0; i < count; ++i) {
             T value;
             std::memcpy(&value, bytes.data() + i * sizeof(T), sizeof(T));
-            if (!nonNegative(value) || static_cast<std::uint64_t>(value) >= pointCount) {
-              irregular.store(true, std::memory_order_relaxed);
-              return;
-            }
-            const std::uint64_t index = first + i;
-            hexes[static_cast<std::size_t>(index / kHexNodes)][static_cast<std::size_t>(index % kHexNodes)] =
-                static_cast<mesh::NodeId>(value);
+            inRange &= nonNegative(value) && static_cast<std::uint64_t>(value) < pointCount;
+            out[i] = static_cast<mesh::NodeId>(value);
           }
+          if (!inRange) irregular.store(true, std::memory_order_relaxed);
         });
       };
       decodeArray(connectivityNode, connectivityLayout, {kHexNodes * cellCount, "the last offset"},

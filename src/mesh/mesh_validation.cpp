@@ -5,6 +5,11 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <span>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
@@ -44,7 +49,85 @@ constexpr std::array<std::array<std::size_t, 2>, 12> kEdges = [] {
 
 constexpr std::size_t kGrain = 1u << 14;
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define VRF_JACOBIAN_AVX2 1
+
+/// minScaledCornerJacobian of cells [first, first + count), count a multiple of 4, four cells at
+/// once (one per lane of a 4-double AVX2 vector, about a quarter of the scalar instructions).
+/// Each lane does the scalar form's operations in its order: float-to-double conversions, no
+/// FMA (the target has none), the determinant in Eigen's order, and std::max / std::min written
+/// as the same comparisons (`a < b ? b : a`, `b < a ? b : a`), so every value has the same bits.
+/// Only this function is compiled for AVX2; it is called where the CPU has it.
+__attribute__((target("avx2"))) void minScaledCornerJacobiansAvx2(const float* points, const NodeId* cellNodes,
+                                                                   std::size_t first, std::size_t count, double* out) {
+  // Node ids of corner i of four consecutive cells are 8 ids apart.
+  const __m128i cellStride = _mm_setr_epi32(0, 8, 16, 24);
+  const __m256d zero = _mm256_setzero_pd();
+  for (std::size_t batch = 0; batch < count; batch += 4) {
+    const auto* nodes = reinterpret_cast<const int*>(cellNodes + (first + batch) * 8);
+    __m256d x[8][3];
+#pragma GCC unroll 8
+    for (std::size_t i = 0; i < 8; ++i) {
+      const __m256i ids = _mm256_cvtepu32_epi64(_mm_i32gather_epi32(nodes + i, cellStride, 4));
+      // 64-bit float offsets: 3 * id exceeds 32 bits for meshes of more than 2^31 / 3 nodes.
+      const __m256i offsets = _mm256_add_epi64(_mm256_slli_epi64(ids, 1), ids);
+#pragma GCC unroll 3
+      for (std::size_t r = 0; r < 3; ++r) x[i][r] = _mm256_cvtps_pd(_mm256_i64gather_ps(points + r, offsets, 4));
+    }
+    __m256d longest = zero;
+#pragma GCC unroll 12
+    for (const auto& [from, to] : kEdges) {
+      const __m256d dx = x[to][0] - x[from][0];
+      const __m256d dy = x[to][1] - x[from][1];
+      const __m256d dz = x[to][2] - x[from][2];
+      const __m256d squared = dx * dx + dy * dy + dz * dz;
+      longest = longest < squared ? squared : longest;  // std::max(longest, squared)
+    }
+    longest = _mm256_sqrt_pd(longest);
+    __m256d smallest = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+#pragma GCC unroll 8
+    for (std::size_t c = 0; c < 8; ++c) {
+      __m256d m[3][3];
+#pragma GCC unroll 3
+      for (std::size_t a = 0; a < 3; ++a) {
+        const std::size_t other = kNeighbours[c][a];
+#pragma GCC unroll 3
+        for (std::size_t r = 0; r < 3; ++r) {
+          const __m256d edge = x[other][r] - x[c][r];
+          m[r][a] = kHexCorner[c][a] ? -1.0 * edge : 1.0 * edge;
+        }
+      }
+      const __m256d det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                          m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                          m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+      smallest = det < smallest ? det : smallest;  // std::min(smallest, det)
+    }
+    const __m256d scaled = smallest / (longest * longest * longest);
+    _mm256_storeu_pd(out + batch, longest > zero ? scaled : zero);
+  }
+}
+
+bool jacobianAvx2Available() {
+  static const bool available = __builtin_cpu_supports("avx2");
+  return available;
+}
+#endif
+
 }  // namespace
+
+void minScaledCornerJacobians(const HexMesh& mesh, CellId first, std::span<double> out) {
+  std::size_t done = 0;
+#if defined(VRF_JACOBIAN_AVX2)
+  static_assert(sizeof(Vec3f) == 3 * sizeof(float) && sizeof(Hex) == 8 * sizeof(NodeId),
+                "the AVX2 form reads points as 3 floats and cells as 8 node ids");
+  if (jacobianAvx2Available()) {
+    done = out.size() / 4 * 4;
+    minScaledCornerJacobiansAvx2(reinterpret_cast<const float*>(mesh.points.data()),
+                                 reinterpret_cast<const NodeId*>(mesh.cells.data()), first, done, out.data());
+  }
+#endif
+  for (; done < out.size(); ++done) out[done] = minScaledCornerJacobian(mesh, static_cast<CellId>(first + done));
+}
 
 double minScaledCornerJacobian(const HexMesh& mesh, CellId cell) {
   // Scalar doubles with every operation spelled out (the Eigen form took some 1,200 instructions
@@ -142,12 +225,18 @@ ValidationReport validateMesh(const HexMesh& mesh) {
   if (pointsFinite) {
     parallelForChunks(mesh.cells.size(), kGrain, [&](std::size_t begin, std::size_t end) {
       std::uint64_t inverted = 0, firstInverted = 0, degenerate = 0, firstDegenerate = 0;
-      for (std::size_t c = begin; c < end; ++c) {
-        const double j = minScaledCornerJacobian(mesh, static_cast<CellId>(c));
-        if (j < -kDegenerateJacobian) {
-          if (inverted++ == 0) firstInverted = c;
-        } else if (j <= kDegenerateJacobian) {
-          if (degenerate++ == 0) firstDegenerate = c;
+      std::array<double, 256> jacobians;
+      for (std::size_t batch = begin; batch < end; batch += jacobians.size()) {
+        const std::size_t count = std::min(jacobians.size(), end - batch);
+        minScaledCornerJacobians(mesh, static_cast<CellId>(batch), std::span(jacobians.data(), count));
+        for (std::size_t i = 0; i < count; ++i) {
+          const double j = jacobians[i];
+          const std::size_t c = batch + i;
+          if (j < -kDegenerateJacobian) {
+            if (inverted++ == 0) firstInverted = c;
+          } else if (j <= kDegenerateJacobian) {
+            if (degenerate++ == 0) firstDegenerate = c;
+          }
         }
       }
       std::lock_guard lock(merge);

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "vrf/mesh/hex_mesh.h"
 #include "vrf/mesh/mesh_validation.h"
@@ -98,6 +100,72 @@ TEST(CornerJacobian, SameBitsAsTheEigenFormOnCellsOfEveryKind) {
   // The trials reach both signs and the zero of degenerate cells.
   EXPECT_GT(negative, 1000u);
   EXPECT_GT(zero, 1000u);
+}
+
+// The batch form validateMesh uses (four cells per AVX2 vector where the CPU has it, the rest
+// one by one) against the Eigen form, cell by cell, on one mesh of the same kinds of cells, from
+// several first cells and lengths so that every lane and the scalar tail see every kind.
+TEST(CornerJacobian, BatchFormHasTheSameBitsAsTheEigenForm) {
+  std::mt19937_64 random(23);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> pick(0, 7);
+  HexMesh mesh;
+  constexpr std::size_t kCells = 20003;
+  for (std::size_t cell = 0; cell < kCells; ++cell) {
+    const auto base = static_cast<NodeId>(mesh.points.size());
+    const float scale = std::array<float, 4>{1.0f, 1e-6f, 1e6f, 3.0f}[cell % 4];
+    const float jitter = std::array<float, 3>{0.05f, 0.4f, 1.2f}[cell % 3];
+    for (const auto& corner : kHexCorner)
+      mesh.points.emplace_back(scale * (float(corner[0]) + jitter * unit(random)),
+                               scale * (float(corner[1]) + jitter * unit(random)),
+                               scale * (float(corner[2]) + jitter * unit(random)));
+    Hex hex{};
+    for (std::size_t k = 0; k < 8; ++k) hex[k] = base + static_cast<NodeId>(k);
+    // The kinds of the test above, in a cycle of 11 so that they fall in every lane.
+    switch (cell % 11) {
+      case 1:
+        for (std::size_t k = 0; k < 4; ++k) std::swap(hex[k], hex[k + 4]);
+        break;
+      case 2:
+        hex[static_cast<std::size_t>(pick(random))] = hex[static_cast<std::size_t>(pick(random))];
+        break;
+      case 3:
+        for (std::size_t k = 0; k < 8; ++k) mesh.points[base + k].z() = 0.0f;
+        break;
+      case 4:
+        mesh.points[base + static_cast<std::size_t>(pick(random))].y() =
+            cell % 2 ? std::numeric_limits<float>::quiet_NaN() : -std::numeric_limits<float>::infinity();
+        break;
+      case 5:
+        hex.fill(hex[0]);
+        break;
+      case 6:  // nodes of another cell: far apart, often inverted
+        for (std::size_t k = 0; k < 8; ++k) hex[k] = static_cast<NodeId>(random() % mesh.points.size());
+        break;
+      default:
+        break;
+    }
+    mesh.cells.push_back(hex);
+  }
+  std::vector<double> expected(kCells);
+  std::size_t negative = 0, zero = 0;
+  for (std::size_t c = 0; c < kCells; ++c) {
+    expected[c] = referenceJacobian(mesh, static_cast<CellId>(c));
+    negative += expected[c] < 0.0;
+    zero += expected[c] == 0.0;
+  }
+  for (const auto& [first, count] : std::array<std::pair<std::size_t, std::size_t>, 4>{
+           {{0, kCells}, {1, kCells - 1}, {2, 7}, {kCells - 3, 3}}}) {
+    std::vector<double> actual(count);
+    minScaledCornerJacobians(mesh, static_cast<CellId>(first), actual);
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < count; ++i)
+      if (!sameBits(expected[first + i], actual[i]) && differing++ < 5)
+        ADD_FAILURE() << "cell " << first + i << ": " << actual[i] << " instead of " << expected[first + i];
+    EXPECT_EQ(differing, 0u) << "from cell " << first << ", " << count << " cells";
+  }
+  EXPECT_GT(negative, 2000u);
+  EXPECT_GT(zero, 2000u);
 }
 
 }  // namespace

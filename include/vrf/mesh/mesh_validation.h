@@ -3,6 +3,7 @@
 /// NaN/Inf in coordinates or fields. Index ranges are checked earlier, by MeshBuilder.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,9 @@ ValidationReport validateMesh(const HexMesh& mesh);
 /// Smallest of the eight corner Jacobian determinants of a cell, scaled by 1/h³ (h = longest edge),
 /// so 1 for a unit cube corner and independent of the cell's size.
 double minScaledCornerJacobian(const HexMesh& mesh, CellId cell);
+/// minScaledCornerJacobian of cells first, first + 1, ... into `out` (one per element), bitwise the
+/// same values: four cells at a time in AVX2 where the CPU has it (validateMesh's form).
+void minScaledCornerJacobians(const HexMesh& mesh, CellId first, std::span<double> out);
 
 /// Applies the policy: for Error throws InputError("<source>: validation: <first problem> ...")
 /// unless the report is clean; for Warn returns the warning lines (empty when clean).
