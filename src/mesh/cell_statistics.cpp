@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
 
@@ -16,6 +20,121 @@ namespace {
 /// Cells per chunk; partial sums are kept per chunk and added in chunk order, so the result does
 /// not depend on which thread measured which chunk.
 constexpr std::size_t kChunk = 8192;
+
+/// One cell's measures: the bounds of its corners, its shortest positive squared edge (+inf when
+/// none) and that edge's length, and the diagonal of its bounds.
+struct CellMeasures {
+  Bounds3f bounds;
+  double shortestSquared = std::numeric_limits<double>::infinity();
+  double shortest = std::numeric_limits<double>::infinity();
+  double diagonal = 0.0;
+};
+
+/// Adds one cell's measures to the running statistics, as the cells come, in cell order.
+void accumulate(CellStatistics& s, const CellMeasures& m) {
+  if (std::isfinite(m.shortestSquared)) {
+    s.shortestEdgeSum += m.shortest;
+    ++s.measuredCells;
+  }
+  s.maxDiagonal = std::max(s.maxDiagonal, m.diagonal);
+  s.bounds.extend(m.bounds);
+}
+
+CellMeasures measureCell(const HexMesh& mesh, const Hex& h) {
+  // Each corner converted once; the shortest edge compared squared and rooted once (the root is
+  // monotonic, so this is the same number as the shortest of the rooted lengths).
+  CellMeasures m;
+  std::array<Vec3d, 8> x;
+  for (std::size_t k = 0; k < 8; ++k) {
+    const Vec3f& p = mesh.points[h[k]];
+    x[k] = p.cast<double>();
+    m.bounds.extend(p);
+  }
+  for (const auto& edge : kHexEdges) {
+    const double squared = (x[edge[1]] - x[edge[0]]).squaredNorm();
+    if (squared > 0.0) m.shortestSquared = std::min(m.shortestSquared, squared);
+  }
+  m.shortest = std::sqrt(m.shortestSquared);
+  m.diagonal = (m.bounds.upper - m.bounds.lower).cast<double>().norm();
+  return m;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define VRF_CELL_MEASURES_AVX2 1
+
+/// measureCell of cells [first, first + 4), one per vector lane (about a third of the scalar
+/// instructions). Each lane does the scalar operations in their order, without FMA (the target
+/// has none): float bounds by Eigen's cwiseMin / cwiseMax (std::min / std::max: `b < a ? b : a`,
+/// `a < b ? b : a`), squared norms as (x^2 + y^2) + z^2, the float difference of the bounds
+/// converted to double for the diagonal; so every measure has the scalar form's bits. Only this
+/// function is compiled for AVX2; it is called where the CPU has it.
+__attribute__((target("avx2"))) void measureFourCellsAvx2(const float* points, const NodeId* cellNodes,
+                                                           std::size_t first, CellMeasures* out) {
+  const __m128i cellStride = _mm_setr_epi32(0, 8, 16, 24);
+  const auto* nodes = reinterpret_cast<const int*>(cellNodes + first * 8);
+  __m256d x[8][3];
+  __m128 lower[3];
+  __m128 upper[3];
+#pragma GCC unroll 8
+  for (std::size_t k = 0; k < 8; ++k) {
+    const __m256i ids = _mm256_cvtepu32_epi64(_mm_i32gather_epi32(nodes + k, cellStride, 4));
+    const __m256i offsets = _mm256_add_epi64(_mm256_slli_epi64(ids, 1), ids);  // 3 * id, in 64 bits
+#pragma GCC unroll 3
+    for (std::size_t r = 0; r < 3; ++r) {
+      const __m128 p = _mm256_i64gather_ps(points + r, offsets, 4);
+      x[k][r] = _mm256_cvtps_pd(p);
+      if (k == 0) {
+        // Bounds3f starts at (+inf, -inf); its first extend gives the first corner exactly
+        // unless that is NaN, which min and max with the infinities then pass over.
+        const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+        const __m128 minusInf = _mm_set1_ps(-std::numeric_limits<float>::infinity());
+        lower[r] = p < inf ? p : inf;
+        upper[r] = minusInf < p ? p : minusInf;
+      } else {
+        lower[r] = p < lower[r] ? p : lower[r];
+        upper[r] = upper[r] < p ? p : upper[r];
+      }
+    }
+  }
+  const __m256d zero = _mm256_setzero_pd();
+  __m256d shortest = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+#pragma GCC unroll 12
+  for (const auto& edge : kHexEdges) {
+    const __m256d dx = x[edge[1]][0] - x[edge[0]][0];
+    const __m256d dy = x[edge[1]][1] - x[edge[0]][1];
+    const __m256d dz = x[edge[1]][2] - x[edge[0]][2];
+    const __m256d squared = dx * dx + dy * dy + dz * dz;
+    shortest = (squared > zero) & (squared < shortest) ? squared : shortest;
+  }
+  const __m256d root = _mm256_sqrt_pd(shortest);
+  const __m256d ex = _mm256_cvtps_pd(upper[0] - lower[0]);
+  const __m256d ey = _mm256_cvtps_pd(upper[1] - lower[1]);
+  const __m256d ez = _mm256_cvtps_pd(upper[2] - lower[2]);
+  const __m256d diagonal = _mm256_sqrt_pd(ex * ex + ey * ey + ez * ez);
+  alignas(32) double shortestLanes[4], rootLanes[4], diagonalLanes[4];
+  alignas(16) float lowerLanes[3][4], upperLanes[3][4];
+  _mm256_store_pd(shortestLanes, shortest);
+  _mm256_store_pd(rootLanes, root);
+  _mm256_store_pd(diagonalLanes, diagonal);
+  for (std::size_t r = 0; r < 3; ++r) {
+    _mm_store_ps(lowerLanes[r], lower[r]);
+    _mm_store_ps(upperLanes[r], upper[r]);
+  }
+  for (std::size_t lane = 0; lane < 4; ++lane) {
+    CellMeasures& m = out[lane];
+    m.shortestSquared = shortestLanes[lane];
+    m.shortest = rootLanes[lane];
+    m.diagonal = diagonalLanes[lane];
+    m.bounds.lower = Vec3f(lowerLanes[0][lane], lowerLanes[1][lane], lowerLanes[2][lane]);
+    m.bounds.upper = Vec3f(upperLanes[0][lane], upperLanes[1][lane], upperLanes[2][lane]);
+  }
+}
+
+bool cellMeasuresAvx2Available() {
+  static const bool available = __builtin_cpu_supports("avx2");
+  return available;
+}
+#endif
 
 }  // namespace
 
@@ -38,32 +157,25 @@ CellStatistics measureCells(const HexMesh& mesh, std::span<const std::uint8_t> c
                         std::to_string(cells) + " cells");
   const std::size_t chunks = (cells + kChunk - 1) / kChunk;
   std::vector<CellStatistics> partial(chunks);
+  static_assert(sizeof(Vec3f) == 3 * sizeof(float) && sizeof(Hex) == 8 * sizeof(NodeId),
+                "the AVX2 form reads points as 3 floats and cells as 8 node ids");
   parallelForChunks(cells, kChunk, [&](std::size_t begin, std::size_t end) {
     CellStatistics s;
-    for (std::size_t c = begin; c < end; ++c) {
-      if (!cellMask.empty() && cellMask[c] == 0) continue;
-      const Hex& h = mesh.cells[c];
-      // Each corner converted once; the shortest edge compared squared and rooted once (the
-      // root is monotonic, so this is the same number as the shortest of the rooted lengths).
-      std::array<Vec3d, 8> x;
-      Bounds3f b;
-      for (std::size_t k = 0; k < 8; ++k) {
-        const Vec3f& p = mesh.points[h[k]];
-        x[k] = p.cast<double>();
-        b.extend(p);
+    std::size_t c = begin;
+#if defined(VRF_CELL_MEASURES_AVX2)
+    if (cellMeasuresAvx2Available()) {
+      const auto* points = reinterpret_cast<const float*>(mesh.points.data());
+      const auto* cellNodes = reinterpret_cast<const NodeId*>(mesh.cells.data());
+      std::array<CellMeasures, 4> four;
+      for (; c + 4 <= end; c += 4) {
+        measureFourCellsAvx2(points, cellNodes, c, four.data());
+        for (std::size_t lane = 0; lane < 4; ++lane)
+          if (cellMask.empty() || cellMask[c + lane] != 0) accumulate(s, four[lane]);
       }
-      double shortestSquared = std::numeric_limits<double>::infinity();
-      for (const auto& edge : kHexEdges) {
-        const double squared = (x[edge[1]] - x[edge[0]]).squaredNorm();
-        if (squared > 0.0) shortestSquared = std::min(shortestSquared, squared);
-      }
-      if (std::isfinite(shortestSquared)) {
-        s.shortestEdgeSum += std::sqrt(shortestSquared);
-        ++s.measuredCells;
-      }
-      s.maxDiagonal = std::max(s.maxDiagonal, (b.upper - b.lower).cast<double>().norm());
-      s.bounds.extend(b);
     }
+#endif
+    for (; c < end; ++c)
+      if (cellMask.empty() || cellMask[c] != 0) accumulate(s, measureCell(mesh, mesh.cells[c]));
     partial[begin / kChunk] = s;
   });
   CellStatistics total;
