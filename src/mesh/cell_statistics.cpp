@@ -7,9 +7,7 @@
 #include <string>
 #include <vector>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
+#include "four_cell_corners.h"
 
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
@@ -63,39 +61,34 @@ CellMeasures measureCell(const HexMesh& mesh, const Hex& h) {
 #define VRF_CELL_MEASURES_AVX2 1
 
 /// measureCell of cells [first, first + 4), one per vector lane (about a third of the scalar
-/// instructions). Each lane does the scalar operations in their order, without FMA (the target
+/// instructions); false, writing nothing, where fourCellCorners cannot read the corners. Each lane does the scalar operations in their order, without FMA (the target
 /// has none): float bounds by Eigen's cwiseMin / cwiseMax (std::min / std::max: `b < a ? b : a`,
 /// `a < b ? b : a`), squared norms as (x^2 + y^2) + z^2, the float difference of the bounds
 /// converted to double for the diagonal; so every measure has the scalar form's bits. Only this
 /// function is compiled for AVX2; it is called where the CPU has it.
-__attribute__((target("avx2"))) void measureFourCellsAvx2(const float* points, const NodeId* cellNodes,
-                                                           std::size_t first, CellMeasures* out) {
-  const __m128i cellStride = _mm_setr_epi32(0, 8, 16, 24);
-  const auto* nodes = reinterpret_cast<const int*>(cellNodes + first * 8);
+__attribute__((target("avx2"))) bool measureFourCellsAvx2(const float* points, std::size_t nodeCount,
+                                                           const NodeId* cellNodes, std::size_t first, CellMeasures* out) {
+  __m128 xf[8][3];
+  if (!detail::fourCellCorners(points, nodeCount, cellNodes, first, xf)) return false;
   __m256d x[8][3];
   __m128 lower[3];
   __m128 upper[3];
+  // Bounds3f starts at (+inf, -inf), and extends by cwiseMin / cwiseMax corner by corner.
+  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  const __m128 minusInf = _mm_set1_ps(-std::numeric_limits<float>::infinity());
+  for (std::size_t r = 0; r < 3; ++r) {
+    lower[r] = inf;
+    upper[r] = minusInf;
+  }
 #pragma GCC unroll 8
-  for (std::size_t k = 0; k < 8; ++k) {
-    const __m256i ids = _mm256_cvtepu32_epi64(_mm_i32gather_epi32(nodes + k, cellStride, 4));
-    const __m256i offsets = _mm256_add_epi64(_mm256_slli_epi64(ids, 1), ids);  // 3 * id, in 64 bits
+  for (std::size_t k = 0; k < 8; ++k)
 #pragma GCC unroll 3
     for (std::size_t r = 0; r < 3; ++r) {
-      const __m128 p = _mm256_i64gather_ps(points + r, offsets, 4);
+      const __m128 p = xf[k][r];
       x[k][r] = _mm256_cvtps_pd(p);
-      if (k == 0) {
-        // Bounds3f starts at (+inf, -inf); its first extend gives the first corner exactly
-        // unless that is NaN, which min and max with the infinities then pass over.
-        const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
-        const __m128 minusInf = _mm_set1_ps(-std::numeric_limits<float>::infinity());
-        lower[r] = p < inf ? p : inf;
-        upper[r] = minusInf < p ? p : minusInf;
-      } else {
-        lower[r] = p < lower[r] ? p : lower[r];
-        upper[r] = upper[r] < p ? p : upper[r];
-      }
+      lower[r] = p < lower[r] ? p : lower[r];
+      upper[r] = upper[r] < p ? p : upper[r];
     }
-  }
   const __m256d zero = _mm256_setzero_pd();
   __m256d shortest = _mm256_set1_pd(std::numeric_limits<double>::infinity());
 #pragma GCC unroll 12
@@ -128,6 +121,7 @@ __attribute__((target("avx2"))) void measureFourCellsAvx2(const float* points, c
     m.bounds.lower = Vec3f(lowerLanes[0][lane], lowerLanes[1][lane], lowerLanes[2][lane]);
     m.bounds.upper = Vec3f(upperLanes[0][lane], upperLanes[1][lane], upperLanes[2][lane]);
   }
+  return true;
 }
 
 bool cellMeasuresAvx2Available() {
@@ -168,9 +162,10 @@ CellStatistics measureCells(const HexMesh& mesh, std::span<const std::uint8_t> c
       const auto* cellNodes = reinterpret_cast<const NodeId*>(mesh.cells.data());
       std::array<CellMeasures, 4> four;
       for (; c + 4 <= end; c += 4) {
-        measureFourCellsAvx2(points, cellNodes, c, four.data());
+        const bool measured = measureFourCellsAvx2(points, mesh.points.size(), cellNodes, c, four.data());
         for (std::size_t lane = 0; lane < 4; ++lane)
-          if (cellMask.empty() || cellMask[c + lane] != 0) accumulate(s, four[lane]);
+          if (cellMask.empty() || cellMask[c + lane] != 0)
+            accumulate(s, measured ? four[lane] : measureCell(mesh, mesh.cells[c + lane]));
       }
     }
 #endif

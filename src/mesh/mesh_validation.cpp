@@ -7,9 +7,7 @@
 #include <mutex>
 #include <span>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
+#include "four_cell_corners.h"
 
 #include "vrf/core/error.h"
 #include "vrf/core/parallel.h"
@@ -52,28 +50,24 @@ constexpr std::size_t kGrain = 1u << 14;
 #if defined(__x86_64__) && defined(__GNUC__)
 #define VRF_JACOBIAN_AVX2 1
 
-/// minScaledCornerJacobian of cells [first, first + count), count a multiple of 4, four cells at
-/// once (one per lane of a 4-double AVX2 vector, about a quarter of the scalar instructions).
-/// Each lane does the scalar form's operations in its order: float-to-double conversions, no
-/// FMA (the target has none), the determinant in Eigen's order, and std::max / std::min written
-/// as the same comparisons (`a < b ? b : a`, `b < a ? b : a`), so every value has the same bits.
-/// Only this function is compiled for AVX2; it is called where the CPU has it.
-__attribute__((target("avx2"))) void minScaledCornerJacobiansAvx2(const float* points, const NodeId* cellNodes,
-                                                                   std::size_t first, std::size_t count, double* out) {
-  // Node ids of corner i of four consecutive cells are 8 ids apart.
-  const __m128i cellStride = _mm_setr_epi32(0, 8, 16, 24);
+/// minScaledCornerJacobian of cells [first, first + 4), one per lane of a 4-double AVX2
+/// vector (about a quarter of the scalar instructions). Each lane does the scalar form's
+/// operations in its order: float-to-double conversions, no FMA (the target has none), the
+/// determinant in Eigen's order, and std::max / std::min written as the same comparisons
+/// (`a < b ? b : a`, `b < a ? b : a`), so every value has the same bits. Returns false, writing
+/// nothing, where fourCellCorners cannot read the corners. Only this function is compiled for
+/// AVX2; it is called where the CPU has it.
+__attribute__((target("avx2"))) bool fourJacobiansAvx2(const float* points, std::size_t nodeCount,
+                                                       const NodeId* cellNodes, std::size_t first, double* out) {
   const __m256d zero = _mm256_setzero_pd();
-  for (std::size_t batch = 0; batch < count; batch += 4) {
-    const auto* nodes = reinterpret_cast<const int*>(cellNodes + (first + batch) * 8);
+  {
+    __m128 xf[8][3];
+    if (!detail::fourCellCorners(points, nodeCount, cellNodes, first, xf)) return false;
     __m256d x[8][3];
 #pragma GCC unroll 8
-    for (std::size_t i = 0; i < 8; ++i) {
-      const __m256i ids = _mm256_cvtepu32_epi64(_mm_i32gather_epi32(nodes + i, cellStride, 4));
-      // 64-bit float offsets: 3 * id exceeds 32 bits for meshes of more than 2^31 / 3 nodes.
-      const __m256i offsets = _mm256_add_epi64(_mm256_slli_epi64(ids, 1), ids);
+    for (std::size_t i = 0; i < 8; ++i)
 #pragma GCC unroll 3
-      for (std::size_t r = 0; r < 3; ++r) x[i][r] = _mm256_cvtps_pd(_mm256_i64gather_ps(points + r, offsets, 4));
-    }
+      for (std::size_t r = 0; r < 3; ++r) x[i][r] = _mm256_cvtps_pd(xf[i][r]);
     __m256d longest = zero;
 #pragma GCC unroll 12
     for (const auto& [from, to] : kEdges) {
@@ -103,8 +97,9 @@ __attribute__((target("avx2"))) void minScaledCornerJacobiansAvx2(const float* p
       smallest = det < smallest ? det : smallest;  // std::min(smallest, det)
     }
     const __m256d scaled = smallest / (longest * longest * longest);
-    _mm256_storeu_pd(out + batch, longest > zero ? scaled : zero);
+    _mm256_storeu_pd(out, longest > zero ? scaled : zero);
   }
+  return true;
 }
 
 bool jacobianAvx2Available() {
@@ -121,9 +116,11 @@ void minScaledCornerJacobians(const HexMesh& mesh, CellId first, std::span<doubl
   static_assert(sizeof(Vec3f) == 3 * sizeof(float) && sizeof(Hex) == 8 * sizeof(NodeId),
                 "the AVX2 form reads points as 3 floats and cells as 8 node ids");
   if (jacobianAvx2Available()) {
-    done = out.size() / 4 * 4;
-    minScaledCornerJacobiansAvx2(reinterpret_cast<const float*>(mesh.points.data()),
-                                 reinterpret_cast<const NodeId*>(mesh.cells.data()), first, done, out.data());
+    const auto* points = reinterpret_cast<const float*>(mesh.points.data());
+    const auto* cellNodes = reinterpret_cast<const NodeId*>(mesh.cells.data());
+    for (; done + 4 <= out.size(); done += 4)
+      if (!fourJacobiansAvx2(points, mesh.points.size(), cellNodes, first + done, out.data() + done))
+        for (std::size_t i = done; i < done + 4; ++i) out[i] = minScaledCornerJacobian(mesh, static_cast<CellId>(first + i));
   }
 #endif
   for (; done < out.size(); ++done) out[done] = minScaledCornerJacobian(mesh, static_cast<CellId>(first + done));
