@@ -97,7 +97,7 @@ __attribute__((target("avx2"))) bool measureFourCellsAvx2(const float* points, s
     const __m256d dy = x[edge[1]][1] - x[edge[0]][1];
     const __m256d dz = x[edge[1]][2] - x[edge[0]][2];
     const __m256d squared = dx * dx + dy * dy + dz * dz;
-    shortest = (squared > zero) & (squared < shortest) ? squared : shortest;
+    shortest = ((squared > zero) & (squared < shortest)) ? squared : shortest;
   }
   const __m256d root = _mm256_sqrt_pd(shortest);
   const __m256d ex = _mm256_cvtps_pd(upper[0] - lower[0]);
