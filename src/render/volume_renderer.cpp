@@ -52,7 +52,6 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
                   ownedEnd < 0.0))
     return result;
   const auto owned = [&](double t) {
-    if (!region_) return true;
     if (t < ownedBegin || t > ownedEnd) return false;
     const Vec3f point = (cameraRay.origin + t * cameraRay.direction).cast<float>();
     return region_->decomposition->locate(point) == region_->block;
@@ -66,17 +65,25 @@ RayResult VolumeRenderer::traceRay(const CameraRay& cameraRay, accel::TraversalS
   // More than a step past this rank's block nothing is left to evaluate, and no sample is
   // pending (a lattice point or a stretch end has bounded the last one): the ray stops there.
   const double lastUsefulT = ownedEnd + p.step;
-  integrateRay(
-      traversal_, ray, SampleLattice(p.step, latticeOffset), lastUsefulT, segments,
-      [&](const accel::CellInterval& interval) { sampler.load(mesh.cells[interval.cell], interval); },
-      [&](double t) {
-        // A sample another rank evaluates still bounds this rank's neighbouring segments.
-        if (!owned(t)) return segments.pass(t);
-        const SampleOptics optics = sampler.evaluate(t, result.newtonFailures);
-        ++result.samples;
-        return segments.take(t, optics);
-      },
-      stats);
+  const auto load = [&](const accel::CellInterval& interval) { sampler.load(mesh.cells[interval.cell], interval); };
+  const auto evaluate = [&](double t) {
+    const SampleOptics optics = sampler.evaluate(t, result.newtonFailures);
+    ++result.samples;
+    return segments.take(t, optics);
+  };
+  const SampleLattice lattice(p.step, latticeOffset);
+  // One loop per case, so that a single process's samples do not test for a region.
+  if (!region_) {
+    integrateRay(traversal_, ray, lattice, lastUsefulT, segments, load, evaluate, stats);
+  } else {
+    integrateRay(
+        traversal_, ray, lattice, lastUsefulT, segments, load,
+        [&](double t) {
+          // A sample another rank evaluates still bounds this rank's neighbouring segments.
+          return owned(t) ? evaluate(t) : segments.pass(t);
+        },
+        stats);
+  }
   result.color = compositor.color();
   result.alpha = compositor.alpha();
   result.depth = compositor.depth();

@@ -5,6 +5,7 @@
 /// (StretchSegments), as VTK's vtkUnstructuredGridVolumeRayIntegrator makes the integration over
 /// a list of segments its own type.
 
+#include <limits>
 #include <utility>
 
 #include "vrf/accel/cell_traversal.h"
@@ -24,13 +25,20 @@ template <class Segments, class LoadCell, class Sample>
 void integrateRay(const accel::CellTraversal& traversal, const accel::Ray& ray, const SampleLattice& lattice,
                   double lastUsefulT, Segments& segments, LoadCell&& loadCell, Sample&& sample,
                   accel::TraversalStats& stats) {
+  // The first lattice index at or after the previous interval's tOut: where the next interval
+  // starts exactly there (the face walk's shared faces, bitwise), it is that interval's first index.
+  double chainedT = -std::numeric_limits<double>::infinity(), chainedIndex = 0.0;
   auto sink = accel::makeSink([&](const accel::CellInterval& interval) {
     if (interval.tIn > lastUsefulT) return false;
     if (!segments.enterInterval(interval.tIn, interval.tOut)) return false;
-    const double first = lattice.firstAtOrAfter(interval.tIn);
-    if (lattice.point(first) >= interval.tOut) return true;  // no sample in this cell
+    const double first = interval.tIn == chainedT ? chainedIndex : lattice.firstAtOrAfter(interval.tIn);
+    chainedT = interval.tOut;
+    if (lattice.point(first) >= interval.tOut) {  // no sample in this cell
+      chainedIndex = first;  // t_{first-1} < tIn <= tOut <= t_first: also the first at or after tOut
+      return true;
+    }
     loadCell(interval);
-    return lattice.forEach(first, interval.tOut, sample);
+    return lattice.forEach(first, interval.tOut, sample, chainedIndex);
   });
   traversal.intervals(ray, sink, stats);
   segments.finish();

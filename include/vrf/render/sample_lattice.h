@@ -58,8 +58,21 @@ class SampleLattice {
   /// (firstAtOrAfter(tBegin)); stops early and returns false as soon as visit returns false.
   template <class Visit>
   bool forEach(double first, double tEnd, Visit&& visit) const {
-    for (double k = first; (k + offset_) * step_ < tEnd; k += 1.0)
+    double next = first;
+    return forEach(first, tEnd, visit, next);
+  }
+
+  /// forEach that also leaves in `next`, when it returns true, the index of the first lattice
+  /// point at or after tEnd: exactly firstAtOrAfter(tEnd), because the loop stops at the first k
+  /// with t_k >= tEnd and t_{k-1} < tEnd holds (visited, or below tBegin <= tEnd). The next cell of
+  /// a connected stretch starts at tEnd, so it takes its first index from here without the
+  /// rounding and the two corrections of firstAtOrAfter.
+  template <class Visit>
+  bool forEach(double first, double tEnd, Visit&& visit, double& next) const {
+    double k = first;
+    for (; (k + offset_) * step_ < tEnd; k += 1.0)
       if (!visit((k + offset_) * step_)) return false;
+    next = k;
     return true;
   }
 
