@@ -226,7 +226,9 @@ class CellSampler {
 
   /// The optics at the lattice point `t` of the loaded interval; counts an inverse map that did
   /// not converge in `newtonFailures` (the clamped iterate is used).
-  SampleOptics evaluate(double t, std::uint32_t& newtonFailures) {
+  /// Always inlined into the caller's sample loop: called once per sample, it would otherwise
+  /// pay a call, its register saves and the optics returned through memory (~25 instructions).
+  [[gnu::always_inline]] SampleOptics evaluate(double t, std::uint32_t& newtonFailures) {
     const std::array<float, 8> w = hexShapeFloat(locate(t, newtonFailures));
     SampleOptics o;
     if (!flake_) {
