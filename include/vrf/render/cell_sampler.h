@@ -158,6 +158,15 @@ class CellSampler {
       for (std::size_t i = 0; i < 8; ++i) scalar_[i] = field_.scalar[hex[i]];
     } else if (nodePlacement_) {
       for (std::size_t i = 0; i < 8; ++i) states_[i] = field_.nodeStates.state(hex[i]);
+    } else if (velocityValues_ != nullptr) {
+      // Each node's third lane is built once from J22 and u (not zeroed, then overwritten).
+      for (std::size_t i = 0; i < 8; ++i) {
+        const float* g = gradientValues_ + 9 * std::size_t{hex[i]};
+        const float* velocity = velocityValues_ + 3 * std::size_t{hex[i]};
+        flakeBlock_.value[i][0] = Eigen::Map<const field::Lane4f>(g);
+        flakeBlock_.value[i][1] = Eigen::Map<const field::Lane4f>(g + 4);
+        flakeBlock_.value[i][2] = field::Lane4f(g[8], velocity[0], velocity[1], velocity[2]);
+      }
     } else {
       for (std::size_t i = 0; i < 8; ++i) {
         const float* g = gradientValues_ + 9 * std::size_t{hex[i]};
@@ -165,11 +174,6 @@ class CellSampler {
         flakeBlock_.value[i][1] = Eigen::Map<const field::Lane4f>(g + 4);
         flakeBlock_.value[i][2] = field::Lane4f(g[8], 0.0f, 0.0f, 0.0f);
       }
-      if (velocityValues_ != nullptr)
-        for (std::size_t i = 0; i < 8; ++i) {
-          const float* velocity = velocityValues_ + 3 * std::size_t{hex[i]};
-          flakeBlock_.value[i][2].tail<3>() = Eigen::Map<const Eigen::Array3f>(velocity);
-        }
     }
     floatMap_.assign(local);
     doubleMapReady_ = false;
