@@ -90,5 +90,36 @@ TEST(SampleLattice, ForEachVisitsThePointsOfAHalfOpenRangeInOrderAndStopsOnReque
   EXPECT_EQ(visited, (std::vector<double>{0.125, 0.375}));
 }
 
+TEST(SampleLattice, ForEachLeavesTheFirstIndexAtOrAfterTheRangeEnd) {
+  // The renderer chains cells with it: the index after a cell's loop must be exactly what
+  // firstAtOrAfter gives for the next cell's tIn = this cell's tOut, also for an inexact step, any
+  // offset, ranges without a point and ends that fall on a lattice point.
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> t(-20.0, 500.0), length(0.0, 0.35), offset(0.0, 1.0);
+  int empty = 0, onPoint = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const SampleLattice lattice(0.1, trial % 4 == 0 ? kCentredLatticeOffset : offset(rng));
+    const double tIn = t(rng);
+    const double first = lattice.firstAtOrAfter(tIn);
+    double tOut = tIn + length(rng);
+    if (trial % 5 == 0) {  // end exactly on a lattice point: that point belongs to the next range
+      tOut = lattice.point(first + static_cast<double>(trial % 3));
+      if (!(tOut > tIn)) tOut = lattice.point(first + 1.0);
+      ++onPoint;
+    }
+    double next = -1e300;
+    int visits = 0;
+    ASSERT_TRUE(lattice.forEach(first, tOut, [&](double) {
+      ++visits;
+      return true;
+    }, next));
+    if (visits == 0) ++empty;
+    ASSERT_EQ(next, lattice.firstAtOrAfter(tOut)) << tIn << " " << tOut << " " << lattice.offset();
+    ASSERT_EQ(next - first, static_cast<double>(visits));
+  }
+  EXPECT_GT(empty, 1000);
+  EXPECT_GT(onPoint, 3000);
+}
+
 }  // namespace
 }  // namespace vrf::render
