@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "vrf/accel/hex_intersect.h"
@@ -87,6 +88,24 @@ class ScratchPool {
   std::vector<std::unique_ptr<Scratch>> free_;
 };
 
+using FaceWord = FaceTopology::FaceWord;
+
+/// The word that names face `face` of `cell` (what the cell across it stores).
+FaceWord wordOf(std::uint64_t cell, unsigned face) { return static_cast<FaceWord>(cell << 3 | face); }
+/// Where the entry of the face a word names sits in the table.
+std::size_t slotOf(FaceWord word) { return std::size_t{word >> 3} * 6 + (word & 7u); }
+
+/// A face of one node as one sortable number: its other three sorted nodes, then its own word.
+/// Sorting by it sorts by nodes and then by face index ((cell, face) order, which the words
+/// keep), so runs of equal nodes come out in face-index order whatever order they went in.
+__extension__ using FaceKey = unsigned __int128;
+
+FaceKey faceKey(const std::array<mesh::NodeId, 4>& nodes, FaceWord own) {
+  return FaceKey{nodes[1]} << 96 | FaceKey{nodes[2]} << 64 | FaceKey{nodes[3]} << 32 | own;
+}
+FaceWord ownWord(FaceKey key) { return static_cast<FaceWord>(key); }
+bool sameNodes(FaceKey a, FaceKey b) { return ((a ^ b) >> 32) == 0; }
+
 /// The matching. The coarse pass lists each cell once per bin that holds the lowest node of
 /// some of its faces, as an Entry (cell << 6 | mask of those faces): a cell's faces mostly share
 /// two or three bins, so this is about a third of the memory of one reference per face. Entry is
@@ -94,8 +113,7 @@ class ScratchPool {
 template <typename Entry>
 class FaceMatcher {
  public:
-  FaceMatcher(const mesh::HexMesh& mesh, mesh::CellId* neighbourCell, std::uint8_t* neighbourFace)
-      : mesh_(mesh), neighbourCell_(neighbourCell), neighbourFace_(neighbourFace) {
+  FaceMatcher(const mesh::HexMesh& mesh, FaceWord* words) : mesh_(mesh), words_(words) {
     const std::size_t nodes = mesh.points.size();
     while ((nodes >> binShift_) >= kMaxBins) ++binShift_;
     bins_ = std::max<std::size_t>(1, (nodes + (std::size_t{1} << binShift_) - 1) >> binShift_);
@@ -158,31 +176,10 @@ class FaceMatcher {
   }
 
  private:
-  /// A face of the bin with its sorted nodes: the lowest (as an offset in the bin) and the rest.
-  struct Pending {
-    mesh::NodeId lowest;
-    std::array<mesh::NodeId, 3> rest;
-    std::uint64_t face;
-  };
-  /// A face of one node: the other three nodes and the face.
-  struct Keyed {
-    std::array<mesh::NodeId, 3> rest;
-    std::uint64_t face;
-  };
   struct Scratch {
-    std::vector<Pending> pending;
-    std::vector<Keyed> keyed;
-    std::vector<std::size_t> nodeEnd;
+    std::vector<FaceKey> keys;             ///< The bin's faces, by lowest node.
+    std::vector<std::uint32_t> nodeStart;  ///< Per node of the bin, where its faces start.
   };
-
-  static bool sameNodes(const Keyed& a, const Keyed& b) {
-    return a.rest[0] == b.rest[0] && a.rest[1] == b.rest[1] && a.rest[2] == b.rest[2];
-  }
-  static bool nodesBefore(const Keyed& a, const Keyed& b) {
-    if (a.rest[0] != b.rest[0]) return a.rest[0] < b.rest[0];
-    if (a.rest[1] != b.rest[1]) return a.rest[1] < b.rest[1];
-    return a.rest[2] < b.rest[2];
-  }
 
   /// Calls visit(bin, mask) once per distinct bin of the lowest nodes of the cell's faces, with
   /// the mask of the faces whose lowest node lies in it, bins in order of their first face.
@@ -205,8 +202,18 @@ class FaceMatcher {
     if (begin == end) return;
     const std::size_t firstNode = bin << binShift_;
     const std::size_t width = std::min(std::size_t{1} << binShift_, mesh_.points.size() - firstNode);
-    s.pending.clear();
-    s.nodeEnd.assign(width + 1, 0);
+    // Counting sort by lowest node, in two passes over the bin's entries (counting, then each
+    // face's key straight to its slot): cheaper than writing the faces out and reading them
+    // back. Within a node the faces stay in face-index order (entries are in cell order).
+    s.nodeStart.assign(width + 1, 0);
+    for (std::size_t i = begin; i < end; ++i) {
+      const Entry entry = binned_[i];
+      const mesh::Hex& hex = mesh_.cells[entry >> 6];
+      for (unsigned mask = static_cast<unsigned>(entry & 63u); mask != 0; mask &= mask - 1)
+        ++s.nodeStart[lowestFaceNode(hex, static_cast<unsigned>(std::countr_zero(mask))) - firstNode + 1];
+    }
+    for (std::size_t k = 0; k < width; ++k) s.nodeStart[k + 1] += s.nodeStart[k];
+    s.keys.resize(s.nodeStart[width]);
     for (std::size_t i = begin; i < end; ++i) {
       const Entry entry = binned_[i];
       const std::uint64_t cell = entry >> 6;
@@ -214,72 +221,59 @@ class FaceMatcher {
       for (unsigned mask = static_cast<unsigned>(entry & 63u); mask != 0; mask &= mask - 1) {
         const auto f = static_cast<unsigned>(std::countr_zero(mask));
         const std::array<mesh::NodeId, 4> n = sortedFaceNodes(hex, f);
-        const auto lowest = static_cast<mesh::NodeId>(n[0] - firstNode);
-        s.pending.push_back({lowest, {n[1], n[2], n[3]}, cell * 6 + f});
-        ++s.nodeEnd[lowest + 1];
+        s.keys[s.nodeStart[n[0] - firstNode]++] = faceKey(n, wordOf(cell, f));
       }
     }
-    for (std::size_t k = 0; k < width; ++k) s.nodeEnd[k + 1] += s.nodeEnd[k];
-    // Stable scatter by lowest node: within a node the faces stay in face-index order.
-    s.keyed.resize(s.pending.size());
-    for (const Pending& p : s.pending) s.keyed[s.nodeEnd[p.lowest]++] = {p.rest, p.face};
-    // nodeEnd[k] is now the end of node k's faces (and the start of node k + 1's).
+    // nodeStart[k] is now the end of node k's faces (and the start of node k + 1's).
     std::size_t first = 0;
     for (std::size_t k = 0; k < width; ++k) {
-      const std::size_t last = s.nodeEnd[k];
+      const std::size_t last = s.nodeStart[k];
       if (last - first == 1) {
-        markBoundary(s.keyed[first].face);
+        markBoundary(ownWord(s.keys[first]));
       } else if (last > first) {
-        matchNode(s.keyed.data() + first, s.keyed.data() + last, interior, overShared);
+        matchNode(s.keys.data() + first, s.keys.data() + last, interior, overShared);
       }
       first = last;
     }
   }
 
-  /// Sorts the faces of one node by (other nodes, face) and pairs equal ones.
-  void matchNode(Keyed* first, Keyed* last, std::size_t& interior, std::uint64_t& overShared) {
+  /// Sorts the faces of one node by key and pairs equal nodes.
+  void matchNode(FaceKey* first, FaceKey* last, std::size_t& interior, std::uint64_t& overShared) {
     if (static_cast<std::size_t>(last - first) <= kInsertionSortLimit) {
-      // Insertion sort on the nodes alone: stable, and the faces arrive in face-index order.
-      for (Keyed* i = first + 1; i < last; ++i) {
-        const Keyed item = *i;
-        Keyed* j = i;
-        for (; j > first && nodesBefore(item, *(j - 1)); --j) *j = *(j - 1);
+      for (FaceKey* i = first + 1; i < last; ++i) {
+        const FaceKey item = *i;
+        FaceKey* j = i;
+        for (; j > first && item < *(j - 1); --j) *j = *(j - 1);
         *j = item;
       }
     } else {
-      std::stable_sort(first, last, nodesBefore);
+      std::sort(first, last);  // the keys are distinct (each holds its own face), so stable is moot
     }
     // Runs of equal nodes: one face is on the boundary, two are neighbours; a third on the same
     // nodes (the run's third in face-index order) is an error, reported for the smallest such.
-    for (Keyed* i = first; i < last;) {
-      Keyed* j = i + 1;
+    for (FaceKey* i = first; i < last;) {
+      FaceKey* j = i + 1;
       while (j < last && sameNodes(*j, *i)) ++j;
       if (j - i == 2) {
-        pair(i[0].face, i[1].face);
+        pair(ownWord(i[0]), ownWord(i[1]));
         ++interior;
       } else {
-        for (Keyed* k = i; k < j; ++k) markBoundary(k->face);
-        if (j - i > 2) overShared = std::min(overShared, i[2].face);
+        for (FaceKey* k = i; k < j; ++k) markBoundary(ownWord(*k));
+        if (j - i > 2) overShared = std::min<std::uint64_t>(overShared, slotOf(ownWord(i[2])));
       }
       i = j;
     }
   }
 
-  void pair(std::uint64_t a, std::uint64_t b) {
-    neighbourCell_[a] = static_cast<mesh::CellId>(b / 6);
-    neighbourFace_[a] = static_cast<std::uint8_t>(b % 6);
-    neighbourCell_[b] = static_cast<mesh::CellId>(a / 6);
-    neighbourFace_[b] = static_cast<std::uint8_t>(a % 6);
+  void pair(FaceWord a, FaceWord b) {
+    words_[slotOf(a)] = b;
+    words_[slotOf(b)] = a;
   }
 
-  void markBoundary(std::uint64_t face) {
-    neighbourCell_[face] = kNoCell;
-    neighbourFace_[face] = 0;
-  }
+  void markBoundary(FaceWord face) { words_[slotOf(face)] = FaceTopology::kBoundaryWord; }
 
   const mesh::HexMesh& mesh_;
-  mesh::CellId* neighbourCell_;
-  std::uint8_t* neighbourFace_;
+  FaceWord* words_;
   unsigned binShift_ = kMinBinShift;
   std::size_t bins_ = 1;
   std::size_t cellChunk_ = kMinCellChunk;
@@ -292,21 +286,19 @@ class FaceMatcher {
 
 FaceTopology::FaceTopology(const mesh::HexMesh& mesh, const FaceTopologyOptions& options) {
   const std::size_t cells = mesh.cells.size();
+  requireCellsFit(cells, "mesh");
   faceCount_ = cells * 6;
-  builtCells_ = std::make_unique_for_overwrite<mesh::CellId[]>(faceCount_);
-  builtFaces_ = std::make_unique_for_overwrite<std::uint8_t[]>(faceCount_);
-  // 30 bytes per cell written once: fault them in as huge pages (core/huge_pages.h).
-  adviseHugePages(builtCells_.get(), faceCount_ * sizeof(mesh::CellId));
-  adviseHugePages(builtFaces_.get(), faceCount_);
-  neighbourCell_ = builtCells_.get();
-  neighbourFace_ = builtFaces_.get();
+  built_ = std::make_unique_for_overwrite<FaceWord[]>(faceCount_);
+  // 24 bytes per cell written once: fault them in as huge pages (core/huge_pages.h).
+  adviseHugePages(built_.get(), faceCount_ * sizeof(FaceWord));
+  word_ = built_.get();
 
-  // Every face is in exactly one node's run, so matching writes every entry of both arrays.
+  // Every face is in exactly one node's run, so matching writes every entry of the table.
   MatchTotals totals;
   if (cells < (std::size_t{1} << 26) && !options.wideEntries) {
-    FaceMatcher<std::uint32_t>(mesh, builtCells_.get(), builtFaces_.get()).run(totals);
+    FaceMatcher<std::uint32_t>(mesh, built_.get()).run(totals);
   } else {
-    FaceMatcher<std::uint64_t>(mesh, builtCells_.get(), builtFaces_.get()).run(totals);
+    FaceMatcher<std::uint64_t>(mesh, built_.get()).run(totals);
   }
   if (totals.firstOverShared.load() != std::numeric_limits<std::uint64_t>::max()) {
     const std::uint64_t f = totals.firstOverShared.load();
@@ -317,7 +309,16 @@ FaceTopology::FaceTopology(const mesh::HexMesh& mesh, const FaceTopologyOptions&
   collectBoundaryFaces();
 }
 
+void FaceTopology::requireCellsFit(std::size_t cells, const std::string& source) {
+  if (cells > kMaxFaceTableCells)
+    throwInputError(source, std::to_string(cells) + " cells",
+                    "more than the face table of one process holds (2^29 = 536870912 cells); split the "
+                    "mesh into pieces (vrf partition) and render them with one rank each (mpirun)");
+}
+
 namespace {
+
+constexpr std::size_t kCheckChunk = std::size_t{1} << 18;
 
 void checkStoredSizes(std::size_t cells, std::size_t neighbourCells, std::size_t neighbourFaces,
                       const std::string& source) {
@@ -325,6 +326,33 @@ void checkStoredSizes(std::size_t cells, std::size_t neighbourCells, std::size_t
     throwInputError(source, "face table", "has " + std::to_string(neighbourCells) + " and " +
                                           std::to_string(neighbourFaces) + " entries for " +
                                           std::to_string(cells) + " cells (6 per cell)");
+  FaceTopology::requireCellsFit(cells, source);
+}
+
+void noteFirst(std::atomic<std::uint64_t>& first, std::uint64_t face) {
+  std::uint64_t seen = first.load();
+  while (face < seen && !first.compare_exchange_weak(seen, face)) {
+  }
+}
+
+/// The stored arrays' words, written to `words` (which may be `cells` itself: each entry is read
+/// before its word is written). An entry whose neighbour is not a cell or whose face is not 0..5
+/// is noted in `firstBad` and written as a boundary word, which no face names back, so the
+/// mutual check then flags whoever points at it, as the check on the two arrays did.
+void packStored(std::size_t faceCount, const mesh::CellId* cells, const std::uint8_t* faces, FaceWord* words,
+                std::atomic<std::uint64_t>& firstBad) {
+  const std::size_t cellCount = faceCount / 6;
+  parallelForChunks(faceCount, kCheckChunk, [&](std::size_t begin, std::size_t end) {
+    std::uint64_t bad = std::numeric_limits<std::uint64_t>::max();
+    for (std::size_t f = begin; f < end; ++f) {
+      const mesh::CellId other = cells[f];
+      const std::uint8_t face = faces[f];
+      const bool valid = other < cellCount && face < 6;
+      if (other != kNoCell && !valid) bad = std::min<std::uint64_t>(bad, f);
+      words[f] = valid ? wordOf(other, face) : FaceTopology::kBoundaryWord;
+    }
+    if (bad != std::numeric_limits<std::uint64_t>::max()) noteFirst(firstBad, bad);
+  });
 }
 
 }  // namespace
@@ -334,58 +362,47 @@ FaceTopology FaceTopology::fromStored(std::size_t cells, std::span<const mesh::C
   checkStoredSizes(cells, neighbourCells.size(), neighbourFaces.size(), source);
   FaceTopology topology;
   topology.faceCount_ = cells * 6;
-  topology.builtCells_ = std::make_unique_for_overwrite<mesh::CellId[]>(topology.faceCount_);
-  topology.builtFaces_ = std::make_unique_for_overwrite<std::uint8_t[]>(topology.faceCount_);
-  adviseHugePages(topology.builtCells_.get(), topology.faceCount_ * sizeof(mesh::CellId));
-  adviseHugePages(topology.builtFaces_.get(), topology.faceCount_);
-  parallelForChunks(topology.faceCount_, std::size_t{1} << 18, [&](std::size_t begin, std::size_t end) {
-    std::copy(neighbourCells.begin() + static_cast<std::ptrdiff_t>(begin),
-              neighbourCells.begin() + static_cast<std::ptrdiff_t>(end), topology.builtCells_.get() + begin);
-    std::copy(neighbourFaces.begin() + static_cast<std::ptrdiff_t>(begin),
-              neighbourFaces.begin() + static_cast<std::ptrdiff_t>(end), topology.builtFaces_.get() + begin);
-  });
-  topology.neighbourCell_ = topology.builtCells_.get();
-  topology.neighbourFace_ = topology.builtFaces_.get();
-  topology.checkStored(source);
+  topology.built_ = std::make_unique_for_overwrite<FaceWord[]>(topology.faceCount_);
+  adviseHugePages(topology.built_.get(), topology.faceCount_ * sizeof(FaceWord));
+  topology.word_ = topology.built_.get();
+  std::atomic<std::uint64_t> firstBad{std::numeric_limits<std::uint64_t>::max()};
+  packStored(topology.faceCount_, neighbourCells.data(), neighbourFaces.data(), topology.built_.get(), firstBad);
+  topology.checkStored(firstBad.load(), source);
   return topology;
 }
 
 FaceTopology FaceTopology::fromStored(std::size_t cells, std::vector<mesh::CellId>&& neighbourCells,
                                       std::vector<std::uint8_t>&& neighbourFaces, const std::string& source) {
+  static_assert(std::is_same_v<mesh::CellId, FaceWord>, "the words are packed into the neighbour cells' buffer");
   checkStoredSizes(cells, neighbourCells.size(), neighbourFaces.size(), source);
   FaceTopology topology;
   topology.faceCount_ = cells * 6;
-  topology.storedCells_ = std::move(neighbourCells);
-  topology.storedFaces_ = std::move(neighbourFaces);
-  topology.neighbourCell_ = topology.storedCells_.data();
-  topology.neighbourFace_ = topology.storedFaces_.data();
-  topology.checkStored(source);
+  topology.stored_ = std::move(neighbourCells);
+  topology.word_ = topology.stored_.data();
+  std::atomic<std::uint64_t> firstBad{std::numeric_limits<std::uint64_t>::max()};
+  packStored(topology.faceCount_, topology.stored_.data(), neighbourFaces.data(), topology.stored_.data(), firstBad);
+  std::vector<std::uint8_t>().swap(neighbourFaces);  // packed: its 6 bytes per cell go back now
+  topology.checkStored(firstBad.load(), source);
   return topology;
 }
 
-void FaceTopology::checkStored(const std::string& source) {
-  const std::size_t cells = faceCount_ / 6;
-  const mesh::CellId* neighbourCells = neighbourCell_;
-  const std::uint8_t* neighbourFaces = neighbourFace_;
-  // A table the walk can trust: every neighbour a cell of the mesh, every face number 0..5, and
-  // every pairing mutual (the walk steps back across the face it came in by). The first face
-  // that breaks it, in (cell, face) order, is reported.
-  std::atomic<std::uint64_t> firstBad{std::numeric_limits<std::uint64_t>::max()};
+void FaceTopology::checkStored(std::uint64_t firstBadEntry, const std::string& source) {
+  // A table the walk can trust: every neighbour a cell of the mesh, every face number 0..5 (both
+  // checked while packing), and every pairing mutual (the walk steps back across the face it
+  // came in by). The first face that breaks it, in (cell, face) order, is reported.
+  std::atomic<std::uint64_t> firstBad{firstBadEntry};
   std::atomic<std::size_t> boundaryFaces{0};
-  parallelForChunks(faceCount_, std::size_t{1} << 18, [&](std::size_t begin, std::size_t end) {
+  const FaceWord* words = word_;
+  parallelForChunks(faceCount_, kCheckChunk, [&](std::size_t begin, std::size_t end) {
     std::size_t boundary = 0;
     for (std::size_t f = begin; f < end; ++f) {
-      const mesh::CellId other = neighbourCells[f];
-      if (other == kNoCell) {
+      const FaceWord word = words[f];
+      if (word == kBoundaryWord) {
         ++boundary;
         continue;
       }
-      const std::uint8_t otherFace = neighbourFaces[f];
-      const std::size_t back = std::size_t{other} * 6 + otherFace;
-      if (other >= cells || otherFace >= 6 || neighbourCells[back] != f / 6 || neighbourFaces[back] != f % 6) {
-        std::uint64_t seen = firstBad.load();
-        while (f < seen && !firstBad.compare_exchange_weak(seen, f)) {
-        }
+      if (words[slotOf(word)] != wordOf(f / 6, static_cast<unsigned>(f % 6))) {
+        noteFirst(firstBad, f);
         break;
       }
     }
@@ -406,7 +423,7 @@ void FaceTopology::collectBoundaryFaces() {
   std::vector<std::size_t> chunkStart((cells + kBoundaryChunk - 1) / kBoundaryChunk + 1, 0);
   parallelForChunks(cells, kBoundaryChunk, [&](std::size_t begin, std::size_t end) {
     std::size_t count = 0;
-    for (std::size_t f = begin * 6; f < end * 6; ++f) count += neighbourCell_[f] == kNoCell ? 1 : 0;
+    for (std::size_t f = begin * 6; f < end * 6; ++f) count += word_[f] == kBoundaryWord ? 1 : 0;
     chunkStart[begin / kBoundaryChunk + 1] = count;
   });
   for (std::size_t i = 1; i < chunkStart.size(); ++i) chunkStart[i] += chunkStart[i - 1];
@@ -414,15 +431,32 @@ void FaceTopology::collectBoundaryFaces() {
   parallelForChunks(cells, kBoundaryChunk, [&](std::size_t begin, std::size_t end) {
     CellFace* out = boundary_.data() + chunkStart[begin / kBoundaryChunk];
     for (std::size_t f = begin * 6; f < end * 6; ++f) {
-      if (neighbourCell_[f] == kNoCell) {
+      if (word_[f] == kBoundaryWord) {
         *out++ = {static_cast<mesh::CellId>(f / 6), static_cast<std::uint8_t>(f % 6)};
       }
     }
   });
 }
 
+std::vector<mesh::CellId> FaceTopology::neighbourCellArray() const {
+  std::vector<mesh::CellId> cells(faceCount_);
+  parallelForChunks(faceCount_, kCheckChunk, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t f = begin; f < end; ++f) cells[f] = word_[f] == kBoundaryWord ? kNoCell : word_[f] >> 3;
+  });
+  return cells;
+}
+
+std::vector<std::uint8_t> FaceTopology::neighbourFaceArray() const {
+  std::vector<std::uint8_t> faces(faceCount_);
+  parallelForChunks(faceCount_, kCheckChunk, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t f = begin; f < end; ++f)
+      faces[f] = word_[f] == kBoundaryWord ? std::uint8_t{0} : static_cast<std::uint8_t>(word_[f] & 7u);
+  });
+  return faces;
+}
+
 std::size_t FaceTopology::memoryBytes() const {
-  return faceCount_ * (sizeof(mesh::CellId) + sizeof(std::uint8_t)) + boundary_.size() * sizeof(CellFace);
+  return faceCount_ * sizeof(FaceWord) + boundary_.size() * sizeof(CellFace);
 }
 
 }  // namespace vrf::accel

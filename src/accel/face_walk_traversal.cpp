@@ -106,7 +106,7 @@ FaceWalkTraversal::FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometr
 FaceWalkTraversal::FaceWalkTraversal(std::shared_ptr<const CellGeometry> geometry, FaceTopology topology,
                                      ExitKernel kernel)
     : geometry_(std::move(geometry)), topology_(std::move(topology)), exitTest_(*geometry_, kernel) {
-  if (topology_.neighbourCells().size() != geometry_->mesh().cellCount() * 6)
+  if (topology_.cellCount() != geometry_->mesh().cellCount())
     throw InternalError("face walk: the given face table is not the mesh's");
   buildBoundaryBvh();
 }
@@ -188,10 +188,10 @@ FaceWalkTraversal::WalkEnd FaceWalkTraversal::walk(const ExitRay& ray, mesh::Cel
     const unsigned face = hits[exit].face;
     crossed[crossedCount++] = {cell, face * 2u + hits[exit].which};
     t = tOut;
-    const mesh::CellId next = topology_.neighbour(cell, face);
-    if (next == kNoCell) return WalkEnd::LeftMesh;
-    entryFace = topology_.neighbourFace(cell, face);
-    cell = next;
+    const CellFace next = topology_.across(cell, face);
+    if (next.cell == kNoCell) return WalkEnd::LeftMesh;
+    entryFace = next.face;
+    cell = next.cell;
   }
 }
 

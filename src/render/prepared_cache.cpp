@@ -143,8 +143,8 @@ PrepareReport prepareCache(const SceneDesc& scene, const fs::path& sceneDirector
       header.derivedValues.emplace_back(kBoundsUpper[static_cast<std::size_t>(axis)], static_cast<double>(bounds.upper[axis]));
     }
     header.derivedValues.emplace_back(kDefaultStep, mesh::measureCells(mesh).defaultStep());
-    contents.neighbourCells.assign(topology.neighbourCells().begin(), topology.neighbourCells().end());
-    contents.neighbourFaces.assign(topology.neighbourFaces().begin(), topology.neighbourFaces().end());
+    contents.neighbourCells = topology.neighbourCellArray();
+    contents.neighbourFaces = topology.neighbourFaceArray();
     report.topology = secondsSince(start);
   }
 

@@ -190,8 +190,8 @@ TEST(FaceTopology, StoredTableTakenOverEqualsTheBuiltOneAndKeepsTheChecks) {
   const int nx = 3, ny = 4, nz = 5;
   const mesh::HexMesh m = gridMesh(nx, ny, nz);
   const FaceTopology built(m);
-  const std::vector<mesh::CellId> cells(built.neighbourCells().begin(), built.neighbourCells().end());
-  const std::vector<std::uint8_t> faces(built.neighbourFaces().begin(), built.neighbourFaces().end());
+  const std::vector<mesh::CellId> cells = built.neighbourCellArray();
+  const std::vector<std::uint8_t> faces = built.neighbourFaceArray();
   const FaceTopology taken =
       FaceTopology::fromStored(m.cells.size(), std::vector<mesh::CellId>(cells), std::vector<std::uint8_t>(faces), "t");
   ASSERT_EQ(taken.boundaryFaces().size(), 2u * (nx * ny + ny * nz + nz * nx));
@@ -206,9 +206,9 @@ TEST(FaceTopology, StoredTableTakenOverEqualsTheBuiltOneAndKeepsTheChecks) {
   // A moved-from topology keeps naming the same arrays (the table is not copied on a move).
   FaceTopology moved = FaceTopology::fromStored(m.cells.size(), std::vector<mesh::CellId>(cells),
                                                 std::vector<std::uint8_t>(faces), "t");
-  const mesh::CellId* where = moved.neighbourCells().data();
+  const FaceTopology::FaceWord* where = moved.faceWords().data();
   const FaceTopology target(std::move(moved));
-  EXPECT_EQ(target.neighbourCells().data(), where);
+  EXPECT_EQ(target.faceWords().data(), where);
   EXPECT_EQ(target.neighbour(cellIndex(1, 1, 1, nx, ny), 1), cellIndex(2, 1, 1, nx, ny));
   // The same errors as the copying overload: a pairing that is not mutual, a wrong size.
   const auto errorOf = [&](std::vector<mesh::CellId> c, std::vector<std::uint8_t> f, std::size_t count) {

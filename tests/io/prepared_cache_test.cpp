@@ -40,8 +40,8 @@ io::PreparedCacheContents tinyContents(const fs::path& sourceFile) {
   contents.mesh.pointData.add(velocity);
   contents.mesh.pointData.add(gradient);
   const accel::FaceTopology topology(contents.mesh);
-  contents.neighbourCells.assign(topology.neighbourCells().begin(), topology.neighbourCells().end());
-  contents.neighbourFaces.assign(topology.neighbourFaces().begin(), topology.neighbourFaces().end());
+  contents.neighbourCells = topology.neighbourCellArray();
+  contents.neighbourFaces = topology.neighbourFaceArray();
   contents.header.vrfVersion = VRF_VERSION_STRING;
   contents.header.velocityArray = "U";
   // Negative zero and a denormal: the values must come back bit for bit.
