@@ -20,7 +20,7 @@ namespace {
 
 /// The four node ids of a face, sorted (a five-exchange sorting network, branch-free): the
 /// identity of the face whichever cell looks at it.
-std::array<mesh::NodeId, 4> sortedFaceNodes(const mesh::Hex& hex, unsigned face) {
+[[gnu::always_inline]] inline std::array<mesh::NodeId, 4> sortedFaceNodes(const mesh::Hex& hex, unsigned face) {
   const auto& q = kHexFaces[face];
   mesh::NodeId a = hex[q[0]], b = hex[q[1]], c = hex[q[2]], d = hex[q[3]];
   const auto order = [](mesh::NodeId& x, mesh::NodeId& y) {
@@ -49,10 +49,14 @@ constexpr std::size_t kMaxBins = std::size_t{1} << 14;
 /// of at least 2^14 cells.
 constexpr std::size_t kMaxCellChunks = 256;
 constexpr std::size_t kMinCellChunk = std::size_t{1} << 14;
+/// How many faces a mask of faces names (baseline x86-64 has no popcount instruction).
+constexpr std::array<std::uint8_t, 64> kFacesInMask = [] {
+  std::array<std::uint8_t, 64> counts{};
+  for (unsigned m = 0; m < 64; ++m) counts[m] = static_cast<std::uint8_t>(std::popcount(m));
+  return counts;
+}();
 /// Tasks of the fine pass (fixed runs of bins; enough to balance any thread count seen here).
 constexpr std::size_t kBinTasks = 256;
-/// Faces of one node up to this many are sorted by insertion (the usual case: six).
-constexpr std::size_t kInsertionSortLimit = 16;
 
 /// What matching found, merged over the tasks (sums and minimums: the same in any order).
 struct MatchTotals {
@@ -94,17 +98,6 @@ using FaceWord = FaceTopology::FaceWord;
 FaceWord wordOf(std::uint64_t cell, unsigned face) { return static_cast<FaceWord>(cell << 3 | face); }
 /// Where the entry of the face a word names sits in the table.
 std::size_t slotOf(FaceWord word) { return std::size_t{word >> 3} * 6 + (word & 7u); }
-
-/// A face of one node as one sortable number: its other three sorted nodes, then its own word.
-/// Sorting by it sorts by nodes and then by face index ((cell, face) order, which the words
-/// keep), so runs of equal nodes come out in face-index order whatever order they went in.
-__extension__ using FaceKey = unsigned __int128;
-
-FaceKey faceKey(const std::array<mesh::NodeId, 4>& nodes, FaceWord own) {
-  return FaceKey{nodes[1]} << 96 | FaceKey{nodes[2]} << 64 | FaceKey{nodes[3]} << 32 | own;
-}
-FaceWord ownWord(FaceKey key) { return static_cast<FaceWord>(key); }
-bool sameNodes(FaceKey a, FaceKey b) { return ((a ^ b) >> 32) == 0; }
 
 /// The matching. The coarse pass lists each cell once per bin that holds the lowest node of
 /// some of its faces, as an Entry (cell << 6 | mask of those faces): a cell's faces mostly share
@@ -176,9 +169,16 @@ class FaceMatcher {
   }
 
  private:
+  /// An open-addressing table of the bin's faces by their four nodes: per slot the three upper
+  /// nodes, the lowest (as an offset in the bin) shifted left by 2 above how many faces were
+  /// seen on them (0 = empty slot, 1, 2, 3 = more than two), and the word of the first.
+  struct Slot {
+    std::array<mesh::NodeId, 3> upper;
+    std::uint32_t lowestAndSeen;
+    FaceWord first;
+  };
   struct Scratch {
-    std::vector<FaceKey> keys;             ///< The bin's faces, by lowest node.
-    std::vector<std::uint32_t> nodeStart;  ///< Per node of the bin, where its faces start.
+    std::vector<Slot> slots;
   };
 
   /// Calls visit(bin, mask) once per distinct bin of the lowest nodes of the cell's faces, with
@@ -197,71 +197,55 @@ class FaceMatcher {
     }
   }
 
+  /// Matches the faces of one bin: each face, in face-index order (entries are in cell
+  /// order), is looked up by its nodes; the first on some nodes is written as boundary, the
+  /// second pairs with it, a third is over-shared (so the third in face-index order is the one
+  /// reported; the table is then thrown away).
   void matchBin(std::size_t bin, Scratch& s, std::size_t& interior, std::uint64_t& overShared) {
     const std::size_t begin = binStart_[bin], end = binStart_[bin + 1];
     if (begin == end) return;
+    std::size_t faces = 0;
+    for (std::size_t i = begin; i < end; ++i) faces += kFacesInMask[binned_[i] & 63u];
+    // At most half full, so a probe ends within a few slots whatever the mesh.
+    const unsigned bits = static_cast<unsigned>(std::bit_width(std::max<std::size_t>(faces, 8) - 1)) + 1;
+    const std::size_t mask = (std::size_t{1} << bits) - 1;
+    s.slots.assign(mask + 1, Slot{});
+    Slot* const slots = s.slots.data();
     const std::size_t firstNode = bin << binShift_;
-    const std::size_t width = std::min(std::size_t{1} << binShift_, mesh_.points.size() - firstNode);
-    // Counting sort by lowest node, in two passes over the bin's entries (counting, then each
-    // face's key straight to its slot): cheaper than writing the faces out and reading them
-    // back. Within a node the faces stay in face-index order (entries are in cell order).
-    s.nodeStart.assign(width + 1, 0);
-    for (std::size_t i = begin; i < end; ++i) {
-      const Entry entry = binned_[i];
-      const mesh::Hex& hex = mesh_.cells[entry >> 6];
-      for (unsigned mask = static_cast<unsigned>(entry & 63u); mask != 0; mask &= mask - 1)
-        ++s.nodeStart[lowestFaceNode(hex, static_cast<unsigned>(std::countr_zero(mask))) - firstNode + 1];
-    }
-    for (std::size_t k = 0; k < width; ++k) s.nodeStart[k + 1] += s.nodeStart[k];
-    s.keys.resize(s.nodeStart[width]);
     for (std::size_t i = begin; i < end; ++i) {
       const Entry entry = binned_[i];
       const std::uint64_t cell = entry >> 6;
       const mesh::Hex& hex = mesh_.cells[cell];
-      for (unsigned mask = static_cast<unsigned>(entry & 63u); mask != 0; mask &= mask - 1) {
-        const auto f = static_cast<unsigned>(std::countr_zero(mask));
+      for (unsigned faceMask = static_cast<unsigned>(entry & 63u); faceMask != 0; faceMask &= faceMask - 1) {
+        const auto f = static_cast<unsigned>(std::countr_zero(faceMask));
         const std::array<mesh::NodeId, 4> n = sortedFaceNodes(hex, f);
-        s.keys[s.nodeStart[n[0] - firstNode]++] = faceKey(n, wordOf(cell, f));
+        const FaceWord own = wordOf(cell, f);
+        const auto lowest = static_cast<std::uint32_t>(n[0] - firstNode) << 2;
+        std::uint64_t h = (std::uint64_t{n[0]} << 32 | n[1]) * 0x9E3779B97F4A7C15ull +
+                          (std::uint64_t{n[2]} << 32 | n[3]) * 0xC2B2AE3D27D4EB4Full;
+        h ^= h >> 29;
+        h *= 0xBF58476D1CE4E5B9ull;
+        for (std::size_t k = h >> (64 - bits);; k = (k + 1) & mask) {
+          Slot& slot = slots[k];
+          const std::uint32_t seen = slot.lowestAndSeen & 3u;
+          if (seen == 0) {
+            slot = {{n[1], n[2], n[3]}, lowest | 1u, own};
+            markBoundary(own);
+            break;
+          }
+          if ((slot.lowestAndSeen & ~3u) != lowest || slot.upper[0] != n[1] || slot.upper[1] != n[2] ||
+              slot.upper[2] != n[3])
+            continue;
+          if (seen == 1) {
+            pair(slot.first, own);
+            ++interior;
+          } else if (seen == 2) {
+            overShared = std::min<std::uint64_t>(overShared, slotOf(own));
+          }
+          if (seen < 3) ++slot.lowestAndSeen;
+          break;
+        }
       }
-    }
-    // nodeStart[k] is now the end of node k's faces (and the start of node k + 1's).
-    std::size_t first = 0;
-    for (std::size_t k = 0; k < width; ++k) {
-      const std::size_t last = s.nodeStart[k];
-      if (last - first == 1) {
-        markBoundary(ownWord(s.keys[first]));
-      } else if (last > first) {
-        matchNode(s.keys.data() + first, s.keys.data() + last, interior, overShared);
-      }
-      first = last;
-    }
-  }
-
-  /// Sorts the faces of one node by key and pairs equal nodes.
-  void matchNode(FaceKey* first, FaceKey* last, std::size_t& interior, std::uint64_t& overShared) {
-    if (static_cast<std::size_t>(last - first) <= kInsertionSortLimit) {
-      for (FaceKey* i = first + 1; i < last; ++i) {
-        const FaceKey item = *i;
-        FaceKey* j = i;
-        for (; j > first && item < *(j - 1); --j) *j = *(j - 1);
-        *j = item;
-      }
-    } else {
-      std::sort(first, last);  // the keys are distinct (each holds its own face), so stable is moot
-    }
-    // Runs of equal nodes: one face is on the boundary, two are neighbours; a third on the same
-    // nodes (the run's third in face-index order) is an error, reported for the smallest such.
-    for (FaceKey* i = first; i < last;) {
-      FaceKey* j = i + 1;
-      while (j < last && sameNodes(*j, *i)) ++j;
-      if (j - i == 2) {
-        pair(ownWord(i[0]), ownWord(i[1]));
-        ++interior;
-      } else {
-        for (FaceKey* k = i; k < j; ++k) markBoundary(ownWord(*k));
-        if (j - i > 2) overShared = std::min<std::uint64_t>(overShared, slotOf(ownWord(i[2])));
-      }
-      i = j;
     }
   }
 

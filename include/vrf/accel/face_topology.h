@@ -8,15 +8,15 @@
 /// face number in the low 3 bits, all ones on the boundary. So a process holds the table of at
 /// most kMaxFaceTableCells = 2^29 cells (larger meshes are rendered as pieces, one per rank).
 ///
-/// Built by a parallel two-level counting sort of the faces by their lowest node (a coarse pass
-/// into bins of consecutive nodes, per fixed chunk of cells; then, per bin, a fine pass by node
-/// in a cache-sized scratch), the faces of one node sorted by one 128-bit key (their other three
-/// nodes, then the face's own packed word), equal faces paired in one pass. Every step works on
-/// pieces whose boundaries depend on the mesh alone, and what is matched depends only on the
-/// sorted keys, so the table is the same for any thread count. Extra memory while building: one
-/// entry per cell and bin its faces' lowest nodes fall in (about two per cell, 4 bytes each below
-/// 2^26 cells, else 8), a chunk-by-bin histogram of at most 2^22 counts and a cache-sized scratch
-/// per thread.
+/// Built in parallel: a counting sort lists the cells by bins of consecutive nodes that hold
+/// their faces' lowest nodes (per fixed chunk of cells), then per bin each face, in face-index
+/// order, is looked up by its four nodes in a hash table of the bin (at most half full, sized to
+/// the bin): the first on some nodes is boundary until a second pairs with it; a third is an
+/// error. Every step works on pieces whose boundaries depend on the mesh alone, and what is
+/// matched depends only on which faces share nodes, so the table is the same for any thread
+/// count. Extra memory while building: one entry per cell and bin its faces' lowest nodes fall
+/// in (about two per cell, 4 bytes each below 2^26 cells, else 8), a chunk-by-bin histogram of
+/// at most 2^22 counts and a hash table of 40 bytes per face of a bin per thread.
 
 #include <cstddef>
 #include <cstdint>
