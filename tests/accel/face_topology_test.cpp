@@ -303,6 +303,98 @@ TEST(FaceTopology, WavyVortexAnnulusMatchesTheReference) {
   EXPECT_EQ(interior, std::size_t(7 * 64 * 16 + 8 * 64 * 16 + 8 * 64 * 15));
 }
 
+/// The mesh with each cell's corners renumbered by one of the cube's 24 rotations, chosen at
+/// random per cell: the same cells, but a neighbour sees a shared face under any face number
+/// (not f ^ 1 as in a grid), as in unstructured meshes.
+mesh::HexMesh rotatedCorners(mesh::HexMesh m, std::uint64_t seed) {
+  std::vector<std::array<int, 8>> rotations;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  const int permSign[6] = {1, -1, -1, 1, 1, -1};
+  for (int p = 0; p < 6; ++p)
+    for (int flips = 0; flips < 8; ++flips) {
+      const int flipSign = (flips & 1 ? -1 : 1) * (flips & 2 ? -1 : 1) * (flips & 4 ? -1 : 1);
+      if (permSign[p] * flipSign != 1) continue;  // a reflection, not a rotation
+      std::array<int, 8> corner{};
+      for (int c = 0; c < 8; ++c) {
+        int o[3];
+        for (int axis = 0; axis < 3; ++axis) {
+          const int v = mesh::kHexCorner[c][perms[p][axis]];
+          o[axis] = (flips >> axis) & 1 ? 1 - v : v;
+        }
+        for (int d = 0; d < 8; ++d)
+          if (mesh::kHexCorner[d][0] == o[0] && mesh::kHexCorner[d][1] == o[1] && mesh::kHexCorner[d][2] == o[2])
+            corner[c] = d;
+      }
+      rotations.push_back(corner);
+    }
+  EXPECT_EQ(rotations.size(), 24u);
+  std::mt19937_64 rng(seed);
+  for (mesh::Hex& hex : m.cells) {
+    const std::array<int, 8>& corner = rotations[rng() % rotations.size()];
+    const mesh::Hex old = hex;
+    for (int c = 0; c < 8; ++c) hex[c] = old[corner[c]];
+  }
+  return m;
+}
+
+TEST(FaceTopology, RotatedCornerNumberingMatchesTheReference) {
+  // Shuffled nodes and cells, each cell's corners rotated: the reference's (sorted-node) matching
+  // and the analytic count of a 9 x 7 x 5 grid's interior faces.
+  const int nx = 9, ny = 7, nz = 5;
+  const mesh::HexMesh m = rotatedCorners(shuffled(gridMesh(nx, ny, nz), 13), 17);
+  EXPECT_EQ(expectSameAsReference(m), std::size_t((nx - 1) * ny * nz + nx * (ny - 1) * nz + nx * ny * (nz - 1)));
+  const FaceTopology topology(m);
+  std::size_t notOpposite = 0;
+  for (mesh::CellId c = 0; c < m.cells.size(); ++c)
+    for (unsigned f = 0; f < 6; ++f) {
+      const CellFace across = topology.across(c, f);
+      if (across.cell == kNoCell) continue;
+      // Walking across and back returns to the same face.
+      EXPECT_EQ(topology.across(across.cell, across.face).cell, c);
+      EXPECT_EQ(topology.across(across.cell, across.face).face, f);
+      notOpposite += across.face != (f ^ 1u) ? 1 : 0;
+    }
+  EXPECT_GT(notOpposite, 0u);  // the rotations did change the face numbering
+  // The wavy-vortex annulus (jittered-free but curved, periodic seam) with rotated corners.
+  gen::GenerateOptions options;
+  options.flow = "wavy-vortex";
+  options.resolution = std::array<int, 3>{6, 48, 10};
+  EXPECT_EQ(expectSameAsReference(rotatedCorners(gen::generateMesh(options), 19)),
+            std::size_t(5 * 48 * 10 + 6 * 48 * 10 + 6 * 48 * 9));
+}
+
+TEST(FaceTopology, FaceWordsPackNeighbourAndFaceAndMarkTheBoundaryAllOnes) {
+  const int nx = 3, ny = 2, nz = 2;
+  const FaceTopology topology(gridMesh(nx, ny, nz));
+  ASSERT_EQ(topology.faceWords().size(), std::size_t{nx * ny * nz * 6});
+  const mesh::CellId cell = cellIndex(1, 1, 0, nx, ny);
+  // x+ of (1, 1, 0) is x- (face 0) of (2, 1, 0); y+ is on the boundary.
+  EXPECT_EQ(topology.faceWords()[cell * 6 + 1], FaceTopology::FaceWord{cellIndex(2, 1, 0, nx, ny)} << 3 | 0u);
+  EXPECT_EQ(topology.faceWords()[cell * 6 + 3], 0xFFFFFFFFu);
+  EXPECT_EQ(topology.across(cell, 3).cell, kNoCell);
+  EXPECT_EQ(topology.memoryBytes(), std::size_t{nx * ny * nz * 6 * 4} + topology.boundaryFaces().size() * sizeof(CellFace));
+  // The two arrays a prepared cache stores: boundary entries as kNoCell and face 0.
+  EXPECT_EQ(topology.neighbourCellArray()[cell * 6 + 3], kNoCell);
+  EXPECT_EQ(topology.neighbourFaceArray()[cell * 6 + 3], 0u);
+  EXPECT_EQ(topology.neighbourFaceArray()[cell * 6 + 1], 0u);
+  EXPECT_EQ(topology.neighbourCellArray()[cell * 6 + 1], cellIndex(2, 1, 0, nx, ny));
+  EXPECT_EQ(topology.neighbourFaceArray()[std::size_t{cellIndex(2, 1, 0, nx, ny)} * 6], 1u);
+}
+
+TEST(FaceTopology, MoreCellsThanTheWordsHoldAreRefusedBeforeBuilding) {
+  // 2^29 cells: the largest cell id shifted by 3 with face 5 is 2^32 - 3, below the boundary mark.
+  EXPECT_NO_THROW(FaceTopology::requireCellsFit(kMaxFaceTableCells, "m.vtu"));
+  EXPECT_EQ(std::size_t{kMaxFaceTableCells - 1} << 3 | 5u, std::size_t{0xFFFFFFFDu});
+  try {
+    FaceTopology::requireCellsFit(kMaxFaceTableCells + 1, "big.vtu");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "big.vtu: 536870913 cells: more than the face table of one process holds (2^29 = 536870912 "
+              "cells); split the mesh into pieces (vrf partition) and render them with one rank each (mpirun)");
+  }
+}
+
 TEST(FaceTopology, DegenerateAndNonManifoldMeshesBehaveAsTheReference) {
   // Collapsed nodes: faces with repeated nodes (a wedge-like cell, a face collapsed to an edge).
   mesh::HexMesh collapsed = gridMesh(6, 5, 4);
