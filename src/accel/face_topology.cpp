@@ -162,6 +162,10 @@ class FaceMatcher {
       std::uint64_t overShared = std::numeric_limits<std::uint64_t>::max();
       for (std::size_t bin = begin; bin < end; ++bin) matchBin(bin, *scratch, interior, overShared);
       pool.give(std::move(scratch));
+      // This run's entries are read no more: their pages go back now, not when all runs are
+      // done, so the entries (8 B/cell) and the table being written (24 B/cell) do not peak
+      // together.
+      releasePages(binned_.get() + binStart_[begin], (binStart_[end] - binStart_[begin]) * sizeof(Entry));
       totals.interior += interior;
       if (overShared != std::numeric_limits<std::uint64_t>::max()) totals.noteOverShared(overShared);
     });

@@ -15,8 +15,9 @@
 /// error. Every step works on pieces whose boundaries depend on the mesh alone, and what is
 /// matched depends only on which faces share nodes, so the table is the same for any thread
 /// count. Extra memory while building: one entry per cell and bin its faces' lowest nodes fall
-/// in (about two per cell, 4 bytes each below 2^26 cells, else 8), a chunk-by-bin histogram of
-/// at most 2^22 counts and per thread a hash table of 40 to 80 bytes per face of its bin.
+/// in (about two per cell, 4 bytes each below 2^26 cells, else 8; given back run by run as the
+/// matching consumes them), a chunk-by-bin histogram of at most 2^22 counts and per thread a
+/// hash table of 40 to 80 bytes per face of its bin.
 
 #include <cstddef>
 #include <cstdint>

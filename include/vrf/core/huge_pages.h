@@ -13,6 +13,12 @@ namespace vrf {
 /// (madvise MADV_HUGEPAGE); errors are ignored, since it is only advice.
 void adviseHugePages(void* data, std::size_t bytes);
 
+/// Gives the whole 4 KiB pages inside [data, data + bytes) back to the kernel (madvise
+/// MADV_DONTNEED) at once: for a large buffer consumed piece by piece, whose pieces are not read
+/// again, so its resident size falls as it is consumed instead of when it is freed. The pages
+/// read as zero afterwards. Small ranges skip the system call.
+void releasePages(void* data, std::size_t bytes);
+
 /// Resizes an empty `values` to `count` elements, advising huge pages between allocating the
 /// storage and value-initialising it (the first touch). Small sizes skip the advice.
 template <class T>
