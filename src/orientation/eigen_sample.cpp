@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "vrf/orientation/cubic_roots.h"
 
 namespace vrf::orientation {
 namespace {
 
-/// As in eigen_method.cpp: below this (relative to the largest row) two rows' cross product no
-/// longer defines a direction (rank <= 1).
+/// As in eigen_method.cpp: below this (relative to the size of the matrix) two rows' cross product
+/// no longer defines a direction (rank <= 1).
 constexpr double kRankTolerance = 1e-9;
 
 /// Row-major 3x3 in plain doubles: the compiler keeps it in registers.
@@ -23,23 +24,12 @@ Vec3d signCanonical(double x, double y, double z) {
   return pick < 0.0 ? Vec3d(-x, -y, -z) : Vec3d(x, y, z);
 }
 
-/// Unit vector orthogonal to the three rows of `a` (nullOfRows of eigen_method.cpp): the longest
-/// of the rows' three cross products for rank 2, the rank-1 fallback otherwise.
-Vec3d nullOfRows(const Rows& a) {
+/// Unit vector orthogonal to the rows of `a` when they span one direction only (a repeated
+/// eigenvalue; the rank-1 branch of nullOfRows in eigen_method.cpp): the largest column projected
+/// on the plane orthogonal to the rows. For simple shear this is the direction the flake normal
+/// drifts to for ever (docs/model.md §2.2). Rare: only the exactly or nearly repeated roots get here.
+Vec3d rankOneNullVector(const Rows& a) {
   const auto& r = a.m;
-  double bestX = 0.0, bestY = 0.0, bestZ = 0.0, bestSquared = -1.0;
-  constexpr int kPairs[3][2] = {{0, 1}, {1, 2}, {0, 2}};
-  for (const auto& pair : kPairs) {
-    const double* p = r[pair[0]];
-    const double* q = r[pair[1]];
-    const double cx = p[1] * q[2] - p[2] * q[1];
-    const double cy = p[2] * q[0] - p[0] * q[2];
-    const double cz = p[0] * q[1] - p[1] * q[0];
-    const double squared = cx * cx + cy * cy + cz * cz;
-    if (squared > bestSquared) {
-      bestX = cx, bestY = cy, bestZ = cz, bestSquared = squared;
-    }
-  }
   int rowIndex = 0;
   double rowSquared = -1.0;
   for (int i = 0; i < 3; ++i) {
@@ -47,13 +37,7 @@ Vec3d nullOfRows(const Rows& a) {
     if (s > rowSquared) rowIndex = i, rowSquared = s;
   }
   const double rowNorm = std::sqrt(rowSquared);
-  const double bestNorm = std::sqrt(bestSquared);
-  if (bestNorm > kRankTolerance * rowNorm * rowNorm) {
-    const double inverse = 1.0 / bestNorm;
-    return signCanonical(bestX * inverse, bestY * inverse, bestZ * inverse);
-  }
   if (!(rowNorm > 0.0)) return Vec3d::UnitZ();
-  // Rank 1: the null space is the plane orthogonal to the rows; the largest column projected on it.
   const Vec3d row = Vec3d(r[rowIndex][0], r[rowIndex][1], r[rowIndex][2]) / rowNorm;
   int colIndex = 0;
   double colSquared = -1.0;
@@ -68,21 +52,77 @@ Vec3d nullOfRows(const Rows& a) {
   return signCanonical(w.x(), w.y(), w.z());
 }
 
-/// One Newton step on l^3 + q l + r, skipped at a repeated root (as in eigen_method.cpp).
-double polishRoot(double l, double q, double r) {
-  const double dp = 3.0 * l * l + q;
-  if (std::abs(dp) < 1e-8) return l;
-  return l - (l * l * l + q * l + r) / dp;
+/// The cofactor matrix C of M = A - l I at an eigenvalue l of A, with the squared norms of its rows
+/// and columns. For M of rank 2, C = k a w^T with M a = 0 and w^T M = 0: every row of C is a
+/// right null vector (row i of C is the cross product of the other two rows of M) and every
+/// column a left null vector (the cross product of two columns of M). So both eigenvectors come
+/// from one set of 9 products, where nullOfRows (eigen_method.cpp) forms three cross products of
+/// M's rows for one and three of its columns for the other. The longest row (column) is the
+/// longest cross product nullOfRows picks.
+struct Cofactors {
+  double c[3][3];
+  double rowSquared[3];
+  double columnSquared[3];
+
+  explicit Cofactors(const Rows& a, double l) {
+    const double m00 = a.m[0][0] - l, m01 = a.m[0][1], m02 = a.m[0][2];
+    const double m10 = a.m[1][0], m11 = a.m[1][1] - l, m12 = a.m[1][2];
+    const double m20 = a.m[2][0], m21 = a.m[2][1], m22 = a.m[2][2] - l;
+    c[0][0] = m11 * m22 - m12 * m21;
+    c[0][1] = m12 * m20 - m10 * m22;
+    c[0][2] = m10 * m21 - m11 * m20;
+    c[1][0] = m02 * m21 - m01 * m22;
+    c[1][1] = m00 * m22 - m02 * m20;
+    c[1][2] = m01 * m20 - m00 * m21;
+    c[2][0] = m01 * m12 - m02 * m11;
+    c[2][1] = m02 * m10 - m00 * m12;
+    c[2][2] = m00 * m11 - m01 * m10;
+    double squares[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) squares[i][k] = c[i][k] * c[i][k];
+    for (int i = 0; i < 3; ++i) {
+      rowSquared[i] = squares[i][0] + squares[i][1] + squares[i][2];
+      columnSquared[i] = squares[0][i] + squares[1][i] + squares[2][i];
+    }
+  }
+};
+
+/// Index of the largest of three values (the first of equal ones), by selects rather than branches.
+int largestOf(const double (&v)[3]) {
+  const int first = v[1] > v[0] ? 1 : 0;
+  return v[2] > v[first] ? 2 : first;
 }
 
-/// `a` - l I and its transpose.
-void shifted(const Rows& a, double l, Rows& m, Rows& mT) {
+/// `a` - l I, for the rank-1 fallback (rows) and its transpose (columns).
+Rows shifted(const Rows& a, double l, bool transpose) {
+  Rows m;
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 3; ++k) {
       const double v = a.m[i][k] - (i == k ? l : 0.0);
-      m.m[i][k] = v;
-      mT.m[k][i] = v;
+      (transpose ? m.m[k][i] : m.m[i][k]) = v;
     }
+  return m;
+}
+
+/// The unit right (`left` false) or left null vector of A - l I from its cofactors. The rank test
+/// of nullOfRows compares the longest cross product with the square of M's largest row; here with
+/// |M|_F^2 = |A|_F^2 - 2 l tr A + 3 l^2 = 1 + 3 l^2 (A traceless, unit norm), which lies within a
+/// factor 3 of it, for free. Below it, M has rank <= 1 and the fallback decides.
+Vec3d nullVector(const Cofactors& cof, const Rows& a, double l, bool left) {
+  const double scale = 1.0 + 3.0 * l * l;
+  const double tolerance = kRankTolerance * kRankTolerance * scale * scale;
+  if (left) {
+    const int k = largestOf(cof.columnSquared);
+    const double squared = cof.columnSquared[k];
+    if (!(squared > tolerance)) return rankOneNullVector(shifted(a, l, true));
+    const double inverse = 1.0 / std::sqrt(squared);
+    return signCanonical(cof.c[0][k] * inverse, cof.c[1][k] * inverse, cof.c[2][k] * inverse);
+  }
+  const int i = largestOf(cof.rowSquared);
+  const double squared = cof.rowSquared[i];
+  if (!(squared > tolerance)) return rankOneNullVector(shifted(a, l, false));
+  const double inverse = 1.0 / std::sqrt(squared);
+  return signCanonical(cof.c[i][0] * inverse, cof.c[i][1] * inverse, cof.c[i][2] * inverse);
 }
 
 }  // namespace
@@ -114,35 +154,26 @@ OrientationState eigenSampleState(const Mat3d& j, const EigenParams& params) {
   const double r = -det;
   const double q3 = q / 3.0;
   const double delta = q3 * q3 * q3 + 0.25 * r * r;
-  Rows m, mT;
   if (delta > 0.0) {
-    // Cases 2 and 3: the real eigenvalue by Cardano's branch without cancellation.
+    // Cases 2 and 3: the real eigenvalue by Cardano's branch without cancellation, then both of
+    // its eigenvectors from one cofactor matrix.
     const double s = std::sqrt(delta);
     const double w = -0.5 * r - std::copysign(s, r);
-    const double u = std::cbrt(w);
-    const double lr = polishRoot(u - q / (3.0 * u), q, r);
+    const double u = cubeRoot(w);
+    const double lr = cubicNewtonStep(u - q / (3.0 * u), q, r);
     const double nu = std::sqrt(std::max(q + 0.75 * lr * lr, 0.0));
-    shifted(a, lr, m, mT);
-    const Vec3d axis = nullOfRows(m);
-    const Vec3d normal = nullOfRows(mT);
-    const double lambdaReal = lr * devNorm, nuScaled = nu * devNorm;
-    const double w3 = nuScaled > 0.0 ? smoothstep(-params.tau, params.tau, lambdaReal / nuScaled) : (lambdaReal > 0.0 ? 1.0 : 0.0);
+    const Cofactors cofactors(a, lr);
+    const Vec3d axis = nullVector(cofactors, a, lr, false);
+    const Vec3d normal = nullVector(cofactors, a, lr, true);
+    // lambda_r / nu is scale-free: the ratio of the unit deviator's values is that of J_dev's.
+    const double w3 = nu > 0.0 ? smoothstep(-params.tau, params.tau, lr / nu) : (lr > 0.0 ? 1.0 : 0.0);
     return OrientationState::tumbling(axis, normal, w3, lr > 0.0 ? FlakeCase::Case3 : FlakeCase::Case2);
   }
-  // Case 1: the smallest of three real eigenvalues. Of the trigonometric roots m cos(theta -
-  // 2 pi k / 3), theta in [0, pi/3], k = 0 is the largest (>= m/2 > 0) and only k = 1, 2 can be
-  // the smallest (they meet at theta = 0, where the polish step may order them either way).
-  double smallest = 0.0;  // q >= 0 with Delta <= 0: nilpotent, all eigenvalues zero
-  if (q < 0.0) {
-    const double amplitude = 2.0 * std::sqrt(-q / 3.0);
-    const double arg = std::clamp((1.5 * r / q) * std::sqrt(-3.0 / q), -1.0, 1.0);
-    const double theta = std::acos(arg) / 3.0;
-    const double l1 = polishRoot(amplitude * std::cos(theta - 2.0 * std::numbers::pi * 1 / 3.0), q, r);
-    const double l2 = polishRoot(amplitude * std::cos(theta - 2.0 * std::numbers::pi * 2 / 3.0), q, r);
-    smallest = std::min(l1, l2);
-  }
-  shifted(a, smallest, m, mT);
-  return OrientationState::oriented(nullOfRows(mT), 1.0, FlakeCase::Case1);
+  // Case 1: the left eigenvector of the smallest of three real eigenvalues. q >= 0 with
+  // Delta <= 0 means a nilpotent deviator: all eigenvalues zero.
+  const double smallest = q < 0.0 ? smallestOfThreeRealRoots(q, r) : 0.0;
+  const Cofactors cofactors(a, smallest);
+  return OrientationState::oriented(nullVector(cofactors, a, smallest, true), 1.0, FlakeCase::Case1);
 }
 
 }  // namespace vrf::orientation

@@ -13,6 +13,10 @@ namespace {
 
 double alignment(const Vec3d& a, const Vec3d& b) { return std::abs(a.dot(b)); }
 
+/// The angle between two unit line directions (sign-free), to first order: |a x b| = sin angle.
+/// Unlike 1 - |a.b| it is linear in a small angle, so a bound on it is a bound on the angle.
+double angleBetween(const Vec3d& a, const Vec3d& b) { return a.cross(b).norm(); }
+
 Mat3d matrix(std::initializer_list<double> rowMajor) {
   Mat3d m;
   auto it = rowMajor.begin();
@@ -25,8 +29,8 @@ Mat3d matrix(std::initializer_list<double> rowMajor) {
 double stateDifference(const OrientationState& a, const OrientationState& b) {
   double d = std::max({std::abs(a.wOriented - b.wOriented), std::abs(a.wTumbling - b.wTumbling),
                        std::abs(a.wIso - b.wIso)});
-  if (a.wOriented > 0.0 || b.wOriented > 0.0) d = std::max(d, 1.0 - alignment(a.normal, b.normal));
-  if (a.wTumbling > 0.0 || b.wTumbling > 0.0) d = std::max(d, 1.0 - alignment(a.axis, b.axis));
+  if (a.wOriented > 0.0 || b.wOriented > 0.0) d = std::max(d, angleBetween(a.normal, b.normal));
+  if (a.wTumbling > 0.0 || b.wTumbling > 0.0) d = std::max(d, angleBetween(a.axis, b.axis));
   return d;
 }
 
@@ -58,8 +62,11 @@ TEST(EigenSampleState, AgreesWithGslAndTheClosedFormOnRandomGradients) {
   EXPECT_GT(compared, 15000);
   EXPECT_GT(isoCount, 200);
   EXPECT_GT(tumbling, 2000);
-  EXPECT_LT(worstGsl, 1e-12);     // 1 - |cos| < 1e-12: vectors within ~1.4e-6 rad of GSL's
-  EXPECT_LT(worstClosed, 1e-14);  // the same formulas: round-off only
+  // Angles in radians (and weights). Both measured 9.5e-15 and 3.0e-15, the same before and after
+  // the cube root, the smallest root and the null vectors were replaced (cubic_roots.h, cofactors):
+  // round-off of the double analysis, far below what the images resolve (1e-6).
+  EXPECT_LT(worstGsl, 1e-13);
+  EXPECT_LT(worstClosed, 1e-13);
 }
 
 TEST(EigenSampleState, AnalyticCases) {
