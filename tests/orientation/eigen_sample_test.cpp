@@ -69,6 +69,40 @@ TEST(EigenSampleState, AgreesWithGslAndTheClosedFormOnRandomGradients) {
   EXPECT_LT(worstClosed, 1e-13);
 }
 
+TEST(EigenSampleState, FloatEntriesGiveTheStateOfTheSameMatrixInDouble) {
+  // The renderer passes its interpolated float gradient. The portable build must give the state
+  // of the same values as a double matrix bit for bit (no float arithmetic on the way); the AVX2
+  // build (fused multiply-adds) the same state to round-off.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  EigenParams p;
+  p.sRef = 1.0;
+  const bool avx2 = detail::eigenSampleAvx2Available();
+  double worstAvx2 = 0.0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    float entries[9];
+    Mat3d j;
+    for (Eigen::Index k = 0; k < 9; ++k) {
+      entries[k] = static_cast<float>(gauss(rng) * std::exp(2.0 * gauss(rng)));
+      j(k / 3, k % 3) = entries[k];
+    }
+    const std::span<const float, 9> view(entries, 9);
+    const OrientationState portable = detail::eigenSampleStatePortable(view, p);
+    const OrientationState fromDouble = eigenSampleState(j, p);
+    ASSERT_EQ(portable.flakeCase, fromDouble.flakeCase);
+    ASSERT_EQ(portable.normal, fromDouble.normal);
+    ASSERT_EQ(portable.axis, fromDouble.axis);
+    ASSERT_EQ(portable.wTumbling, fromDouble.wTumbling);
+    if (!avx2) continue;
+    const OrientationState fused = detail::eigenSampleStateAvx2(view, p);
+    if (std::abs(analyzeClosedForm(j).delta) < 1e-4) continue;  // the case is round-off's choice there
+    ASSERT_EQ(fused.flakeCase, portable.flakeCase) << trial;
+    worstAvx2 = std::max(worstAvx2, stateDifference(fused, portable));
+  }
+  EXPECT_LT(worstAvx2, 1e-13);
+  if (!avx2) GTEST_SKIP() << "no AVX2 + FMA on this CPU: the portable build alone was checked";
+}
+
 TEST(EigenSampleState, AnalyticCases) {
   EigenParams p;
   // Pure strain diag(2, -0.5, -1.5): normal along the most compressive axis, z.

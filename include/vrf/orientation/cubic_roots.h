@@ -35,7 +35,8 @@ inline double cubicNewtonStep(double l, double q, double r) {
 /// the nearly repeated root at x -> 1 included. It replaces acos plus two cosines and a sort.
 inline double smallestOfThreeRealRoots(double q, double r) {
   const double t = std::sqrt(-q / 3.0);
-  const double x = std::fmin(std::fmax(-r / (2.0 * t * t * t), -1.0), 1.0);
+  const double ratio = -r / (2.0 * t * t * t);
+  const double x = ratio < -1.0 ? -1.0 : (ratio > 1.0 ? 1.0 : ratio);  // rounding can step outside
   const double s = std::sqrt(1.0 - x);
   // h(s) = z / s, fitted on Chebyshev nodes of [0, sqrt 2] to the exact z (Newton to round-off on
   // z^2 (6 + 4z) = s^2); worst relative error 1.13e-5.

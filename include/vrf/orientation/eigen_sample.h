@@ -9,6 +9,8 @@
 /// analysis, so states agree with eigenState(analyzeClosedForm(j)) to round-off
 /// (tests/orientation/eigen_sample_test.cpp, also against GSL).
 
+#include <span>
+
 #include "vrf/core/types.h"
 #include "vrf/orientation/eigen_method.h"
 #include "vrf/orientation/orientation_state.h"
@@ -17,5 +19,18 @@ namespace vrf::orientation {
 
 /// eigenState(analyzeClosedForm(j), params), computed for one sample.
 OrientationState eigenSampleState(const Mat3d& j, const EigenParams& params);
+/// The same for J given as 9 floats, row-major (the renderer's interpolated gradient): the same
+/// values as the Mat3d overload of j.cast<double>(), without building the matrix.
+/// On x86-64 CPUs with AVX2 and FMA it runs a build of the same code for them (fused multiply-adds
+/// round once where the portable build rounds twice: states agree to ~1e-16).
+OrientationState eigenSampleState(std::span<const float, 9> j, const EigenParams& params);
+
+namespace detail {
+/// The two builds behind the float overload, for tests that compare them.
+OrientationState eigenSampleStatePortable(std::span<const float, 9> j, const EigenParams& params);
+/// Only to be called where eigenSampleAvx2Available().
+OrientationState eigenSampleStateAvx2(std::span<const float, 9> j, const EigenParams& params);
+bool eigenSampleAvx2Available();
+}  // namespace detail
 
 }  // namespace vrf::orientation

@@ -247,6 +247,9 @@ class CellSampler {
         o = orientation::tensorNormalFromFloats(sums, sums + 9, field_.orientation.tensor, normal, confidence)
                 ? shader_.shadeOriented(normal, confidence)
                 : shader_.shade(orientation::OrientationState::iso());
+      } else if (field_.orientation.solver == orientation::EigenSolver::ClosedForm) {
+        // The eigen state straight from the float gradient (no matrix built, no dispatch).
+        o = shader_.shade(orientation::eigenSampleState(std::span<const float, 9>(sums, 9), field_.orientation.eigen));
       } else {
         Mat3d j;
         j << sums[0], sums[1], sums[2], sums[3], sums[4], sums[5], sums[6], sums[7], sums[8];
