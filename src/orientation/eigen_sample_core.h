@@ -132,8 +132,11 @@ struct NullVectors {
 
 /// The state from the 9 entries of J, row-major (docs/model.md §2.2, §2.6). The invariants are
 /// those of the unit deviator A = D / |D|_F (the scale the tolerances of cubic_roots.h and of the
-/// rank test are set for), taken from D's own invariants (Q_A = Q_D / |D|^2, R_A = R_D / |D|^3):
-/// A itself is never formed, since eigenvectors and lambda / nu do not depend on the scale.
+/// rank test are set for), formed and rounded exactly as analyzeClosedForm forms them: where
+/// Delta is 0 up to round-off (exactly repeated eigenvalues, as at some nodes of analytic flows)
+/// the rounding decides the case, and any other order of operations flips some of those nodes
+/// (eigen_node_toy's image by 0.06). The null vectors are taken from D itself (they do not
+/// depend on the scale), with the eigenvalue scaled back.
 inline OrientationState stateFromEntries(const double (&j)[9], const EigenParams& params) {
   const double third = (j[0] + j[4] + j[8]) / 3.0;
   const double d[9] = {j[0] - third, j[1], j[2], j[3], j[4] - third, j[5], j[6], j[7], j[8] - third};
@@ -144,13 +147,16 @@ inline OrientationState stateFromEntries(const double (&j)[9], const EigenParams
   if (!(devNorm > 0.0) || !(devNorm >= params.epsJ * params.sRef) || !(devNorm <= std::numeric_limits<double>::max()))
     return OrientationState::iso();
   const double inverse = 1.0 / devNorm;
-  const double inverse2 = inverse * inverse;
-  // Invariants: Q = -tr(D^2)/2, R = -det D, scaled to A; Delta = (Q/3)^3 + (R/2)^2.
-  const double trSquare = d[0] * d[0] + d[4] * d[4] + d[8] * d[8] + 2.0 * (d[1] * d[3] + d[2] * d[6] + d[5] * d[7]);
-  const double q = -0.5 * trSquare * inverse2;
-  const double det = d[0] * (d[4] * d[8] - d[5] * d[7]) - d[1] * (d[3] * d[8] - d[5] * d[6]) +
-                     d[2] * (d[3] * d[7] - d[4] * d[6]);
-  const double r = -det * (inverse2 * inverse);
+  double n[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) n[i][k] = d[3 * i + k] * inverse;
+  // Invariants: Q = -tr(A^2)/2, R = -det A, Delta = (Q/3)^3 + (R/2)^2.
+  const double trSquare = n[0][0] * n[0][0] + n[1][1] * n[1][1] + n[2][2] * n[2][2] +
+                          2.0 * (n[0][1] * n[1][0] + n[0][2] * n[2][0] + n[1][2] * n[2][1]);
+  const double q = -0.5 * trSquare;
+  const double det = n[0][0] * (n[1][1] * n[2][2] - n[1][2] * n[2][1]) - n[0][1] * (n[1][0] * n[2][2] - n[1][2] * n[2][0]) +
+                     n[0][2] * (n[1][0] * n[2][1] - n[1][1] * n[2][0]);
+  const double r = -det;
   const double q3 = q / 3.0;
   const double delta = q3 * q3 * q3 + 0.25 * r * r;
   if (delta > 0.0) {

@@ -130,6 +130,16 @@ TEST(EigenSampleState, AnalyticCases) {
     const double t = std::clamp((ratio + 0.05) / 0.1, 0.0, 1.0);
     EXPECT_NEAR(eigenSampleState(j, p).wTumbling, t * t * (3 - 2 * t), 1e-12) << ratio;
   }
+  // Exactly repeated eigenvalues (nodes of the toy-cases flow): Delta is zero up to round-off and
+  // the rounding of the invariants decides the case; it must be the closed form's, or node images
+  // change (eigen_node_toy by 0.06 when the invariants were taken in another order).
+  for (const Mat3d& j : {matrix({-1.5, 0, 0, -2.75, -0.5, 0, -1.5, 0, -1.5}), matrix({-0.5, 0, 0, -3.5, -0.5, 0, -1, 0, -1.5}),
+                         matrix({-0.5, 0, 0, -3.5, -0.5, 0, -0.5, 0, -1.5})}) {
+    const OrientationState closed = eigenState(analyzeClosedForm(j), p);
+    s = eigenSampleState(j, p);
+    EXPECT_EQ(s.flakeCase, closed.flakeCase) << j;
+    EXPECT_NEAR(s.normal.cross(closed.normal).norm(), 0.0, 1e-12) << j;
+  }
   // ISO: a zero or pure-expansion gradient, one below eps_J S_ref, and a non-finite one.
   p.sRef = 2.0;
   p.epsJ = 1e-3;
