@@ -138,8 +138,11 @@ TEST(EigenSampleState, AnalyticCases) {
     const OrientationState closed = eigenState(analyzeClosedForm(j), p);
     s = eigenSampleState(j, p);
     EXPECT_EQ(s.flakeCase, closed.flakeCase) << j;
-    EXPECT_NEAR(s.normal.cross(closed.normal).norm(), 0.0, 1e-12) << j;
+    // A defective double root: both get the eigenvalue to ~sqrt(eps), the vector to ~1e-8.
+    EXPECT_LT(s.normal.cross(closed.normal).norm(), 1e-8) << j;
   }
+  // The first one's left eigenvector of the double root -1.5 is exactly x.
+  EXPECT_LT(eigenSampleState(matrix({-1.5, 0, 0, -2.75, -0.5, 0, -1.5, 0, -1.5}), p).normal.cross(Vec3d::UnitX()).norm(), 1e-8);
   // ISO: a zero or pure-expansion gradient, one below eps_J S_ref, and a non-finite one.
   p.sRef = 2.0;
   p.epsJ = 1e-3;
