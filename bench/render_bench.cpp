@@ -8,7 +8,7 @@
 // transients), each also in bytes per cell.
 //
 //   build/release/bench/render_bench [--cells-r 32] [--cells-theta 512] [--cells-z 64]
-//                                    [--size 1024] [--reps 3] [--threads N] [--model tensor|eigen]
+//                                    [--size 1024] [--reps 3] [--threads N] [--model tensor|eigen] [--early-termination A]
 //                                    [--traversal both|face-walk|all-hits] [--step-factor F]
 //
 // --step-factor multiplies the sampling step: two runs with different factors have the same
@@ -49,7 +49,7 @@ Summary summarize(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int nr = 32, ntheta = 512, nz = 64, size = 1024, reps = 3, threads = 0;
-  double stepFactor = 1.0;
+  double stepFactor = 1.0, earlyTermination = 0.0;
   std::string model = "tensor", traversalChoice = "both";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
     else if (key == "--threads") threads = std::stoi(value);
     else if (key == "--model") model = value;
     else if (key == "--step-factor" && std::stod(value) > 0.0) stepFactor = std::stod(value);
+    else if (key == "--early-termination" && std::stod(value) > 0.0) earlyTermination = std::stod(value);
     else if (key == "--traversal" && (value == "both" || value == "face-walk" || value == "all-hits"))
       traversalChoice = value;
     else {
@@ -91,6 +92,8 @@ int main(int argc, char** argv) {
   const double pipelineSeconds = seconds(start);
   vrf::render::RenderParameters parameters = vrf::render::resolveParameters(scene, field);
   parameters.step *= stepFactor;
+  // 1 composites every sample of every ray: the models then differ only in the optics per sample.
+  if (earlyTermination > 0.0) parameters.earlyTermination = earlyTermination;
   const vrf::render::Camera camera(vrf::render::resolveCamera(scene, field.bounds, vrf::render::meshFramingPoints(mesh.points, field.bounds, nullptr)), size, size);
   const std::size_t fieldBytes = mesh.memoryBytes() + field.gradient.values.capacity() * sizeof(float);
   const std::uint64_t setupPeak = vrf::peakResidentBytes();

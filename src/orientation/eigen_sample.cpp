@@ -1,5 +1,8 @@
 #include "vrf/orientation/eigen_sample.h"
 
+#include <cstdlib>
+#include <cstring>
+
 #include "eigen_sample_core.h"
 
 namespace vrf::orientation {
@@ -26,10 +29,13 @@ namespace {
 using Kernel = OrientationState (*)(std::span<const float, 9>, const EigenParams&);
 
 /// Chosen once: the AVX2 build where the CPU runs it (the same arithmetic with fused multiply-adds
-/// and three-operand instructions, about a fifth fewer instructions per sample).
+/// and three-operand instructions, about a fifth fewer instructions per sample), unless
+/// VRF_EIGEN_KERNEL=portable asks for the baseline build (as VRF_EXIT_KERNEL does for the walk).
 Kernel chooseKernel() {
 #if defined(VRF_EIGEN_SAMPLE_AVX2)
-  if (detail::eigenSampleAvx2Available()) return detail::eigenSampleStateAvx2;
+  const char* forced = std::getenv("VRF_EIGEN_KERNEL");
+  const bool portable = forced != nullptr && std::strcmp(forced, "portable") == 0;
+  if (!portable && detail::eigenSampleAvx2Available()) return detail::eigenSampleStateAvx2;
 #endif
   return detail::eigenSampleStatePortable;
 }
