@@ -48,7 +48,7 @@ vrf_add_module(orientation DEPS vrf::field PRIVATE_DEPS GSL::gsl)
 # The per-sample eigen state is short scalar code on 3x3 matrices: at baseline x86-64 (SSE2) the
 # straight-line vectorizer turns it into more shuffles than arithmetic (callgrind: +40 % there).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/orientation/eigen_sample.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-slp-vectorize")
-# The same state built for AVX2 + FMA, chosen at run time (eigen_sample.cpp): -7 % per eigen frame.
+# The same state built for AVX2 + FMA, chosen at run time (eigen_sample.cpp): -8 % instructions per eigen frame.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/orientation/eigen_sample_avx2.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-slp-vectorize;-mavx2;-mfma")
   target_compile_definitions(vrf_orientation PRIVATE VRF_EIGEN_SAMPLE_AVX2=1)

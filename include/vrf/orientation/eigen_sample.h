@@ -3,11 +3,12 @@
 /// closed form of analyzeClosedForm() (eigen_method.h, docs/model.md §2.2) reduced to what
 /// eigenState() reads. The renderer calls it for every sample of the eigen model (placement
 /// Sample), so it skips what a state does not need: the ISO test comes first (before any
-/// invariant), case 1 solves only for its smallest eigenvalue (the two lower trigonometric roots,
-/// one cosine fewer, no sort), each null vector is one pass over squared norms, and nothing is
-/// kept for output (eigenvalues, invariants). The same formulas in the same order as the full
-/// analysis, so states agree with eigenState(analyzeClosedForm(j)) to round-off
-/// (tests/orientation/eigen_sample_test.cpp, also against GSL).
+/// invariant), case 1 solves only for its smallest eigenvalue and cases 2, 3 for the real one
+/// without libm (cubic_roots.h), both null vectors come from one cofactor matrix, and nothing is
+/// kept for output (eigenvalues, invariants). The invariants are rounded as the full analysis
+/// rounds them, so states agree with eigenState(analyzeClosedForm(j)) to round-off, the case
+/// included at exactly repeated eigenvalues (tests/orientation/eigen_sample_test.cpp, also
+/// against GSL). The code is in src/orientation/eigen_sample_core.h.
 
 #include <span>
 
