@@ -10,7 +10,10 @@
 //   build/release/bench/render_bench [--cells-r 32] [--cells-theta 512] [--cells-z 64]
 //                                    [--size 1024] [--reps 3] [--threads N] [--model tensor|eigen]
 //                                    [--traversal both|face-walk|all-hits] [--step-factor F]
+//                                    [--reorder spatial|none]
 //
+// --reorder is the scene's mesh.reorder (default spatial, as `vrf render`): `none` renders the
+// generator's i-j-k order, for paired runs.
 // --step-factor multiplies the sampling step: two runs with different factors have the same
 // intervals and different sample counts, which splits a profile into per-interval and per-sample
 // cost.
@@ -28,6 +31,7 @@
 #include "vrf/gen/generator.h"
 #include "vrf/render/framing_points.h"
 #include "vrf/render/render_job.h"
+#include "vrf/render/scene_input.h"
 #include "vrf/render/volume_renderer.h"
 
 namespace {
@@ -50,7 +54,7 @@ Summary summarize(std::vector<double> v) {
 int main(int argc, char** argv) {
   int nr = 32, ntheta = 512, nz = 64, size = 1024, reps = 3, threads = 0;
   double stepFactor = 1.0;
-  std::string model = "tensor", traversalChoice = "both";
+  std::string model = "tensor", traversalChoice = "both", reorder = "spatial";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const std::string value = argv[i + 1];
@@ -61,6 +65,7 @@ int main(int argc, char** argv) {
     else if (key == "--reps") reps = std::stoi(value);
     else if (key == "--threads") threads = std::stoi(value);
     else if (key == "--model") model = value;
+    else if (key == "--reorder" && (value == "spatial" || value == "none")) reorder = value;
     else if (key == "--step-factor" && std::stod(value) > 0.0) stepFactor = std::stod(value);
     else if (key == "--traversal" && (value == "both" || value == "face-walk" || value == "all-hits"))
       traversalChoice = value;
@@ -76,16 +81,20 @@ int main(int argc, char** argv) {
   vrf::gen::GenerateOptions g;
   g.flow = "wavy-vortex";
   g.resolution = std::array<int, 3>{nr, ntheta, nz};
-  const vrf::mesh::HexMesh mesh = vrf::gen::generateMesh(g);
+  vrf::mesh::HexMesh mesh = vrf::gen::generateMesh(g);
   const double generateSeconds = seconds(start);
 
   // The optics the measurements of docs/performance.md were made with (the defaults before issue
   // 14): a headlight and sigma0 = 80 / the mesh's unit height, so that the workload stays comparable.
   vrf::render::SceneDesc scene = vrf::render::parseScene(
-      R"({"input": "bench", "model": ")" + model +
+      R"({"input": "bench", "mesh": {"reorder": ")" + reorder + R"("}, "model": ")" + model +
           R"(", "camera": {"projection": "orthographic"}, "light": {"type": "headlight"}, "optics": {"sigma0": 80}})",
       "bench");
   scene.image.width = scene.image.height = size;
+  // As `vrf render` does after reading (mesh.reorder): the standard scene is generated in i-j-k order.
+  start = Clock::now();
+  (void)vrf::render::reorderForScene(mesh, scene);
+  const double reorderSeconds = seconds(start);
   start = Clock::now();
   const vrf::render::PreparedField field = vrf::render::prepareField(mesh, scene, "bench");
   const double pipelineSeconds = seconds(start);
@@ -97,8 +106,8 @@ int main(int argc, char** argv) {
 
   std::printf("scene: wavy-vortex %dx%dx%d = %zu cells, %zu nodes, %dx%d pixels, model %s, %d thread(s)\n", nr,
               ntheta, nz, mesh.cellCount(), mesh.nodeCount(), size, size, model.c_str(), cores);
-  std::printf("generate %.3f s, pipeline (gradient + calibration) %.3f s, mesh+fields %.1f B/cell\n",
-              generateSeconds, pipelineSeconds, double(fieldBytes) / double(mesh.cellCount()));
+  std::printf("generate %.3f s, reorder (%s) %.3f s, pipeline (gradient + calibration) %.3f s, mesh+fields %.1f B/cell\n",
+              generateSeconds, reorder.c_str(), reorderSeconds, pipelineSeconds, double(fieldBytes) / double(mesh.cellCount()));
   for (const auto kind : {vrf::accel::TraversalKind::FaceWalk, vrf::accel::TraversalKind::AllHits}) {
     const bool faceWalk = kind == vrf::accel::TraversalKind::FaceWalk;
     if (traversalChoice != "both" && faceWalk != (traversalChoice == "face-walk")) continue;

@@ -30,23 +30,29 @@ void printWarnings(const std::vector<std::string>& warnings, const RenderJobOpti
     for (const std::string& w : warnings) std::fprintf(stderr, "vrf: %s\n", w.c_str());
 }
 
-mesh::HexMesh loadInput(const SceneDesc& scene, const RenderJobOptions& options, std::string& source) {
+mesh::HexMesh loadInput(const SceneDesc& scene, const RenderJobOptions& options, std::string& source,
+                        std::optional<mesh::SpatialOrder>& order) {
   SceneInputMesh input = loadSceneInput(scene, options.sceneDirectory, options.validation);
   printWarnings(input.warnings, options);
   source = std::move(input.source);
+  order = std::move(input.order);
   return std::move(input.mesh);
 }
 
 /// Loads timestep file `path` into `mesh`: only its point and cell data when `mesh` already holds
 /// the same geometry (returns false), else the whole mesh (returns true). A new geometry after
 /// the first is an error unless the options let timesteps change the mesh (a time series).
-bool loadTimestep(mesh::HexMesh& mesh, bool first, const fs::path& path, std::size_t storedStep,
-                  const RenderJobOptions& options) {
+/// `order` is how `mesh` was renumbered from its file (mesh.reorder): a later step is renumbered
+/// the same way before it is compared, so that its point and cell arrays line up with the nodes
+/// and cells of `mesh`; a new geometry gets its own order.
+bool loadTimestep(mesh::HexMesh& mesh, std::optional<mesh::SpatialOrder>& order, bool first, const fs::path& path,
+                  std::size_t storedStep, const SceneDesc& scene, const RenderJobOptions& options) {
   io::LoadedMesh next = io::readMesh(path, {options.validation, io::defaultReadLimits(), storedStep});
   printWarnings(next.warnings, options);
-  const bool sameGeometry = !first && next.mesh.nodeCount() == mesh.nodeCount() &&
-                            next.mesh.cellCount() == mesh.cellCount() && next.mesh.cells == mesh.cells &&
-                            next.mesh.points == mesh.points;
+  const bool sameCounts =
+      !first && next.mesh.nodeCount() == mesh.nodeCount() && next.mesh.cellCount() == mesh.cellCount();
+  if (sameCounts && order) mesh::applySpatialOrder(next.mesh, *order);
+  const bool sameGeometry = sameCounts && next.mesh.cells == mesh.cells && next.mesh.points == mesh.points;
   if (sameGeometry) {
     mesh.pointData = std::move(next.mesh.pointData);
     mesh.cellData = std::move(next.mesh.cellData);
@@ -55,6 +61,13 @@ bool loadTimestep(mesh::HexMesh& mesh, bool first, const fs::path& path, std::si
   if (!first && !options.timestepsMayChangeMesh)
     throwInputError(path.string(), "mesh", "differs from the first timestep's mesh (a sequence must share one mesh)");
   if (next.mesh.cells.empty()) throwInputError(path.string(), "cells", "the mesh has no cells to render");
+  if (sameCounts && order) {
+    // Already in the old order's numbering: the new order starts from there.
+    if (std::optional<mesh::SpatialOrder> again = reorderForScene(next.mesh, scene))
+      order = mesh::composeOrders(*order, *again);
+  } else {
+    order = reorderForScene(next.mesh, scene);
+  }
   mesh = std::move(next.mesh);
   return true;
 }
@@ -72,6 +85,7 @@ class SerialFrameSource final : public FrameSource {
       const fs::path path = resolveInputPath(options_.sceneDirectory, scene_.input.file);
       io::PreparedCacheContents cache = io::readPreparedCache(path);
       mesh_ = std::move(cache.mesh);
+      order_.reset();  // The cache's mesh is in the order `vrf prepare` stored, its face table too.
       storedFaceTable_ = {std::move(cache.neighbourCells), std::move(cache.neighbourFaces)};
       // The flake models take the stored J over (prepareField) rather than copying it out of the
       // mesh; a scalar render may sample it as an array, so there it stays in the mesh.
@@ -87,7 +101,7 @@ class SerialFrameSource final : public FrameSource {
       return true;
     }
     if (timestep < 0 && storedStep == 0) {
-      mesh_ = loadInput(scene_, options_, source_);
+      mesh_ = loadInput(scene_, options_, source_, order_);
       if (mesh_.cells.empty()) throwInputError(source_, "cells", "the mesh has no cells to render");
       convertCellData();
       loaded_ = true;
@@ -99,7 +113,7 @@ class SerialFrameSource final : public FrameSource {
         options_.sceneDirectory,
         timestep < 0 ? scene_.input.file : scene_.input.timesteps[static_cast<std::size_t>(timestep)]);
     // A frame selection may start past the input file: then this timestep is the first mesh.
-    const bool changed = loadTimestep(mesh_, !loaded_, path, storedStep, options_);
+    const bool changed = loadTimestep(mesh_, order_, !loaded_, path, storedStep, scene_, options_);
     loaded_ = true;
     source_ = path.string();
     convertCellData();

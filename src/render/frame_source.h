@@ -14,6 +14,7 @@
 
 #include "vrf/image/image.h"
 #include "vrf/mesh/hex_mesh.h"
+#include "vrf/mesh/spatial_order.h"
 #include "vrf/parallel/communicator.h"
 #include "vrf/render/camera.h"
 #include "vrf/render/render_job.h"
@@ -44,6 +45,9 @@ class FrameSource {
   /// What a prepared cache holds of preparing the field (its gradient for the flake models, the
   /// bounds, default step and scales), for prepareField to take; empty otherwise. Handed over once.
   StoredFieldPreparation takeStoredPreparation() { return std::exchange(storedPreparation_, {}); }
+  /// How mesh() was renumbered from its input (mesh.reorder spatial, one process): the maps
+  /// back to the file's cell and node numbers; null when mesh() is in the input's order.
+  const mesh::SpatialOrder* spatialOrder() const { return order_ ? &*order_ : nullptr; }
   /// Cells of the whole mesh (over all ranks).
   virtual std::size_t globalCells() const = 0;
   /// For prepareField: null in one process.
@@ -74,6 +78,7 @@ class FrameSource {
   std::string source_;
   StoredFaceTable storedFaceTable_;
   StoredFieldPreparation storedPreparation_;
+  std::optional<mesh::SpatialOrder> order_;
 };
 
 /// The frame source for one process (`communicator` null) or for this rank of `communicator`.

@@ -383,7 +383,14 @@ RenderReport runRenderJob(const SceneDesc& givenScene, const RenderJobOptions& g
           storedTopologySeconds = secondsSince(tableStart);
           traversal = accel::makeFaceWalkTraversal(mesh, std::move(topology));
         } else if (!mesh.cells.empty()) {
-          traversal = accel::makeCellTraversal(mesh, scene.sampling.traversal);
+          try {
+            traversal = accel::makeCellTraversal(mesh, scene.sampling.traversal);
+          } catch (const InputError& e) {
+            // Face matching names the cells of the mesh it saw; the user knows the file's numbers.
+            if (const mesh::SpatialOrder* order = frameSource->spatialOrder())
+              throw InputError(mesh::withInputCellNumbers(e.what(), *order));
+            throw;
+          }
         }
         report.times.bvh += secondsSince(start);
         if (traversal) {

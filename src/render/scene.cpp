@@ -29,6 +29,8 @@ constexpr std::array<std::pair<const char*, accel::TraversalKind>, 2> kTraversal
     {{"walk", accel::TraversalKind::FaceWalk}, {"all-hits", accel::TraversalKind::AllHits}}};
 constexpr std::array<std::pair<const char*, LatticeOffset>, 2> kLatticeOffsets{
     {{"per-pixel", LatticeOffset::PerPixel}, {"fixed", LatticeOffset::Fixed}}};
+constexpr std::array<std::pair<const char*, MeshOrder>, 2> kMeshOrders{
+    {{"spatial", MeshOrder::Spatial}, {"none", MeshOrder::None}}};
 constexpr std::array<std::pair<const char*, LightKind>, 2> kLights{
     {{"headlight", LightKind::Headlight}, {"directional", LightKind::Directional}}};
 constexpr std::array<std::pair<const char*, EigenDirection>, 2> kEigenDirections{
@@ -217,6 +219,11 @@ std::vector<SceneKey> makeSceneKeys() {
       {"input.gradient_array", quoted(d.input.gradientArray),
        "9-component point array to use as the velocity gradient instead of computing it"},
       {"input.timesteps", "`[]`", "further files with the same mesh: one frame each, the BVH is built once"},
+      {"mesh.reorder", nameOf(kMeshOrders, d.mesh.reorder),
+       "`spatial`: cells renumbered along a Morton curve of their centroids and nodes in order of first use, "
+       "after reading (faster rays: neighbours close in memory; images equal to `none` up to float round-off); "
+       "`none`: the file's order. One-process renders and `vrf prepare` only (the cache stores the order it "
+       "was prepared with); distributed ranks keep the file's order"},
       {"model", nameOf(kModels, d.model),
        "`tensor` (Barth & Burns), `eigen` (Hecht et al.) or `scalar` (volume rendering of a point array)"},
       {"placement", nameOf(kPlacements, d.placement),
@@ -333,6 +340,11 @@ SceneDesc parseScene(const std::string& jsonText, const std::string& source,
   scene.sourceText = root.dump();
   ObjectReader r(root, "", source, kSchemaHint);
   readInput(r, scene.input, source);
+  {
+    ObjectReader m = r.child("mesh");
+    m.choice("reorder", scene.mesh.reorder, kMeshOrders);
+    m.finish();
+  }
   r.choice("model", scene.model, kModels);
   r.choice("placement", scene.placement, kPlacements);
   r.choice("preset", scene.preset, kPresets);

@@ -1,5 +1,7 @@
 #include "vrf/render/scene_input.h"
 
+#include <chrono>
+
 #include "vrf/io/mesh_reader.h"
 
 namespace vrf::render {
@@ -24,6 +26,14 @@ std::filesystem::path resolveInputPath(const std::filesystem::path& base, const 
   return p.is_absolute() ? p : base / p;
 }
 
+std::optional<mesh::SpatialOrder> reorderForScene(mesh::HexMesh& mesh, const SceneDesc& scene) {
+  // Below a few cells there is nothing to gain and the input order is easier to follow in tests.
+  if (scene.mesh.reorder != MeshOrder::Spatial || mesh.cellCount() < 2) return std::nullopt;
+  mesh::SpatialOrder order = mesh::computeSpatialOrder(mesh);
+  mesh::applySpatialOrder(mesh, order);
+  return order;
+}
+
 SceneInputMesh loadSceneInput(const SceneDesc& scene, const std::filesystem::path& base,
                               mesh::ValidationPolicy validation) {
   SceneInputMesh input;
@@ -31,13 +41,16 @@ SceneInputMesh loadSceneInput(const SceneDesc& scene, const std::filesystem::pat
     const gen::GenerateOptions g = generatorOptions(scene.input);
     input.source = "generator " + g.flow;
     input.mesh = gen::generateMesh(g);
-    return input;
+  } else {
+    const std::filesystem::path path = resolveInputPath(base, scene.input.file);
+    input.source = path.string();
+    io::LoadedMesh loaded = io::readMesh(path, {validation});
+    input.mesh = std::move(loaded.mesh);
+    input.warnings = std::move(loaded.warnings);
   }
-  const std::filesystem::path path = resolveInputPath(base, scene.input.file);
-  input.source = path.string();
-  io::LoadedMesh loaded = io::readMesh(path, {validation});
-  input.mesh = std::move(loaded.mesh);
-  input.warnings = std::move(loaded.warnings);
+  const auto start = std::chrono::steady_clock::now();
+  input.order = reorderForScene(input.mesh, scene);
+  input.reorderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return input;
 }
 

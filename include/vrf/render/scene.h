@@ -35,6 +35,16 @@ struct InputDesc {
   std::vector<std::string> timesteps;      ///< Further files with the same mesh (frame sequence).
 };
 
+/// How the mesh is laid out in memory before rendering (mesh/spatial_order.h).
+enum class MeshOrder {
+  Spatial,  ///< Cells along a Morton curve of their centroids, nodes in order of first use.
+  None,     ///< The input's order.
+};
+
+struct MeshSettings {
+  MeshOrder reorder = MeshOrder::Spatial;
+};
+
 struct CameraSettings {
   CameraDesc desc;
   bool automatic = true;  ///< No camera.position/focal_point given: frame the mesh bounds.
@@ -113,6 +123,7 @@ struct FrameSettings {
 /// The whole scene.
 struct SceneDesc {
   InputDesc input;
+  MeshSettings mesh;
   VisualModel model = VisualModel::Tensor;
   orientation::Placement placement = orientation::Placement::Sample;
   Preset preset = Preset::Physical;
