@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "vrf/core/error.h"
+#include "vrf/core/huge_pages.h"
 #include "vrf/core/parallel.h"
 
 namespace vrf::mesh {
@@ -18,8 +19,6 @@ namespace {
 constexpr std::size_t kGrain = std::size_t{1} << 15;
 /// Cells per run sorted alone before the merge rounds.
 constexpr std::size_t kSortRun = std::size_t{1} << 16;
-
-constexpr NodeId kUnusedNode = std::numeric_limits<NodeId>::max();
 
 /// Spreads the low 21 bits of v so that bit b lands on bit 3b.
 std::uint64_t spreadBits(std::uint32_t v) {
@@ -53,7 +52,8 @@ void parallelSort(std::vector<KeyedCell>& items) {
                 items.begin() + static_cast<std::ptrdiff_t>(std::min(n, (r + 1) * kSortRun)));
   });
   if (runs <= 1) return;
-  std::vector<KeyedCell> buffer(n);
+  std::vector<KeyedCell> buffer;
+  resizeInHugePages(buffer, n);
   for (std::size_t width = kSortRun; width < n; width *= 2) {
     const std::size_t pairs = (n + 2 * width - 1) / (2 * width);
     parallelForChunks(pairs, 1, [&](std::size_t begin, std::size_t end) {
@@ -71,7 +71,8 @@ void parallelSort(std::vector<KeyedCell>& items) {
 /// out[i] = in[from[i]] per tuple of `components` values (a gather into a new array).
 template <class T>
 void gatherInPlace(std::vector<T>& values, const std::vector<std::uint32_t>& from, std::size_t components) {
-  std::vector<T> out(values.size());
+  std::vector<T> out;
+  resizeInHugePages(out, values.size());
   parallelForChunks(from.size(), kGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
       std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(from[i] * components), components,
@@ -83,7 +84,8 @@ void gatherInPlace(std::vector<T>& values, const std::vector<std::uint32_t>& fro
 /// out[to[i]] = in[i] per tuple (the inverse of gatherInPlace with the same map).
 template <class T>
 void scatterInPlace(std::vector<T>& values, const std::vector<std::uint32_t>& to, std::size_t components) {
-  std::vector<T> out(values.size());
+  std::vector<T> out;
+  resizeInHugePages(out, values.size());
   parallelForChunks(to.size(), kGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
       std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(i * components), components,
@@ -126,7 +128,8 @@ std::vector<CellId> sortedCells(const HexMesh& mesh) {
     if (!(q > 0.0)) return std::uint32_t{0};
     return q >= kSteps - 1.0 ? (1u << kMortonBitsPerAxis) - 1u : static_cast<std::uint32_t>(q);
   };
-  std::vector<KeyedCell> keyed(cells);
+  std::vector<KeyedCell> keyed;
+  resizeInHugePages(keyed, cells);
   parallelForChunks(cells, kGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) {
       Vec3d centroid = Vec3d::Zero();
@@ -137,7 +140,8 @@ std::vector<CellId> sortedCells(const HexMesh& mesh) {
     }
   });
   parallelSort(keyed);
-  std::vector<CellId> order(cells);
+  std::vector<CellId> order;
+  resizeInHugePages(order, cells);
   parallelForChunks(cells, kGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) order[c] = keyed[c].cell;
   });
@@ -150,7 +154,9 @@ std::vector<CellId> sortedCells(const HexMesh& mesh) {
 /// node number.
 std::vector<NodeId> nodesByFirstUse(const HexMesh& mesh, const std::vector<CellId>& inputCell) {
   const std::size_t nodes = mesh.nodeCount(), cells = inputCell.size();
-  std::vector<CellId> firstCell(nodes, std::numeric_limits<CellId>::max());
+  std::vector<CellId> firstCell;
+  resizeInHugePages(firstCell, nodes);
+  std::fill(firstCell.begin(), firstCell.end(), std::numeric_limits<CellId>::max());
   parallelForChunks(cells, kGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c)
       for (NodeId n : mesh.cells[inputCell[c]]) {
@@ -178,7 +184,8 @@ std::vector<NodeId> nodesByFirstUse(const HexMesh& mesh, const std::vector<CellI
     firstOfChunk[begin / kGrain + 1] = count;
   });
   for (std::size_t i = 0; i < chunks; ++i) firstOfChunk[i + 1] += firstOfChunk[i];
-  std::vector<NodeId> inputNode(nodes, kUnusedNode);
+  std::vector<NodeId> inputNode;
+  resizeInHugePages(inputNode, nodes);
   parallelForChunks(cells, kGrain, [&](std::size_t begin, std::size_t end) {
     std::size_t next = firstOfChunk[begin / kGrain];
     for (std::size_t c = begin; c < end; ++c)
@@ -209,11 +216,13 @@ void applySpatialOrder(HexMesh& mesh, const SpatialOrder& order) {
   checkCounts(mesh, order);
   {
     // The cells first, while the node map (old -> new) exists; then it goes before the node arrays.
-    std::vector<NodeId> newNode(mesh.nodeCount());
+    std::vector<NodeId> newNode;
+    resizeInHugePages(newNode, mesh.nodeCount());
     parallelForChunks(newNode.size(), kGrain, [&](std::size_t begin, std::size_t end) {
       for (std::size_t n = begin; n < end; ++n) newNode[order.inputNode[n]] = static_cast<NodeId>(n);
     });
-    std::vector<Hex> cells(mesh.cellCount());
+    std::vector<Hex> cells;
+    resizeInHugePages(cells, mesh.cellCount());
     parallelForChunks(cells.size(), kGrain, [&](std::size_t begin, std::size_t end) {
       for (std::size_t c = begin; c < end; ++c) {
         const Hex& in = mesh.cells[order.inputCell[c]];
@@ -235,7 +244,8 @@ void applySpatialOrder(HexMesh& mesh, const SpatialOrder& order) {
 void restoreInputOrder(HexMesh& mesh, const SpatialOrder& order) {
   checkCounts(mesh, order);
   {
-    std::vector<Hex> cells(mesh.cellCount());
+    std::vector<Hex> cells;
+    resizeInHugePages(cells, mesh.cellCount());
     parallelForChunks(cells.size(), kGrain, [&](std::size_t begin, std::size_t end) {
       for (std::size_t c = begin; c < end; ++c) {
         Hex& out = cells[order.inputCell[c]];

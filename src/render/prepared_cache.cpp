@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "vrf/accel/face_topology.h"
 #include "vrf/core/error.h"
@@ -39,6 +40,9 @@ constexpr const char* kDefaultStep = "default_step";
 constexpr const char* kScaleU = "scales.u_max";
 constexpr const char* kScaleN = "scales.n_max";
 constexpr const char* kScaleS = "scales.s_max";
+/// 1 when the stored mesh is in spatial order (mesh.reorder, mesh/spatial_order.h), 0 when in the
+/// file's: a render of the cache keeps the order it was prepared with.
+constexpr const char* kSpatialOrder = "mesh.spatial_order";
 
 std::optional<double> derivedValue(const io::PreparedCacheHeader& header, std::string_view name) {
   for (const auto& [key, value] : header.derivedValues)
@@ -77,12 +81,15 @@ PrepareReport prepareCache(const SceneDesc& scene, const fs::path& sceneDirector
   header.gradientArray = scene.input.gradientArray;
 
   mesh::HexMesh mesh;
+  std::optional<mesh::SpatialOrder> order;  ///< How mesh was renumbered from the file, if it was.
   std::string source;
   {
     auto start = Clock::now();
     PhaseProgress progress(!quiet, "load");
     SceneInputMesh input = loadSceneInput(scene, sceneDirectory, validation);
     mesh = std::move(input.mesh);
+    order = std::move(input.order);
+    header.derivedValues.emplace_back(kSpatialOrder, order ? 1.0 : 0.0);
     source = std::move(input.source);
     report.warnings = std::move(input.warnings);
     if (mesh.cells.empty()) throwInputError(source, "cells", "the mesh has no cells to render");
@@ -135,7 +142,15 @@ PrepareReport prepareCache(const SceneDesc& scene, const fs::path& sceneDirector
   {
     const auto start = Clock::now();
     PhaseProgress progress(!quiet, "face topology");
-    const accel::FaceTopology topology(mesh);
+    const accel::FaceTopology topology = [&] {
+      try {
+        return accel::FaceTopology(mesh);
+      } catch (const InputError& e) {
+        // Face matching names the reordered cells; the user knows the file's numbers.
+        if (order) throw InputError(mesh::withInputCellNumbers(e.what(), *order));
+        throw;
+      }
+    }();
     // The bounds and default step as prepareField computes them on the same mesh.
     const Bounds3f bounds = mesh.bounds();
     for (int axis = 0; axis < 3; ++axis) {
