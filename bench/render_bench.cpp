@@ -12,8 +12,8 @@
 //                                    [--traversal both|face-walk|all-hits] [--step-factor F]
 //                                    [--reorder spatial|none]
 //
-// --reorder is the scene's mesh.reorder (default spatial, as `vrf render`): `none` renders the
-// generator's i-j-k order, for paired runs.
+// --reorder is the scene's mesh.reorder (default none, as `vrf render`): `spatial` renders the
+// cells in Morton order, for paired runs.
 // --step-factor multiplies the sampling step: two runs with different factors have the same
 // intervals and different sample counts, which splits a profile into per-interval and per-sample
 // cost.
@@ -54,7 +54,7 @@ Summary summarize(std::vector<double> v) {
 int main(int argc, char** argv) {
   int nr = 32, ntheta = 512, nz = 64, size = 1024, reps = 3, threads = 0;
   double stepFactor = 1.0;
-  std::string model = "tensor", traversalChoice = "both", reorder = "spatial";
+  std::string model = "tensor", traversalChoice = "both", reorder = "none";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const std::string value = argv[i + 1];

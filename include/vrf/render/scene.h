@@ -42,7 +42,9 @@ enum class MeshOrder {
 };
 
 struct MeshSettings {
-  MeshOrder reorder = MeshOrder::Spatial;
+  /// The file's order by default: the spatial order was not shown to pay end to end on this
+  /// project's measurements (docs/performance.md, "Spatial order of cells and nodes").
+  MeshOrder reorder = MeshOrder::None;
 };
 
 struct CameraSettings {
