@@ -27,8 +27,8 @@ namespace fs = std::filesystem;
 
 /// Float round-off, measured: reordering changes the summation order of the nodal gradient (a
 /// corner-weighted sum over each node's cells) and of the calibration's reductions, which moves
-/// pixels by ulps. Largest |difference| over the regression scenes at 64 x 64: see the test's
-/// output; the bound is the regression images' (tests/render/regression_image_test.cpp).
+/// pixels by ulps. Measured at 64 x 64 (the test prints it): 2.98e-8 on tensor_taylor_vortex, 0 on
+/// the other four scenes; the bound is the regression images' (tests/render/regression_image_test.cpp).
 constexpr double kReorderTolerance = 1e-6;
 
 class ReorderedRegressionScene : public ::testing::TestWithParam<const char*> {};
