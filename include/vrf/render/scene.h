@@ -35,6 +35,18 @@ struct InputDesc {
   std::vector<std::string> timesteps;      ///< Further files with the same mesh (frame sequence).
 };
 
+/// How the mesh is laid out in memory before rendering (mesh/spatial_order.h).
+enum class MeshOrder {
+  Spatial,  ///< Cells along a Morton curve of their centroids, nodes in order of first use.
+  None,     ///< The input's order.
+};
+
+struct MeshSettings {
+  /// The file's order by default: the spatial order was not shown to pay end to end on this
+  /// project's measurements (docs/performance.md, "Spatial order of cells and nodes").
+  MeshOrder reorder = MeshOrder::None;
+};
+
 struct CameraSettings {
   CameraDesc desc;
   bool automatic = true;  ///< No camera.position/focal_point given: frame the mesh bounds.
@@ -113,6 +125,7 @@ struct FrameSettings {
 /// The whole scene.
 struct SceneDesc {
   InputDesc input;
+  MeshSettings mesh;
   VisualModel model = VisualModel::Tensor;
   orientation::Placement placement = orientation::Placement::Sample;
   Preset preset = Preset::Physical;
