@@ -106,7 +106,10 @@ for target in "${fuzz_targets[@]}"; do
     vtu_fuzz | vtk_legacy_fuzz | pvtu_fuzz)
       # Files only: tests/corpus/vtu_pieces/ is a folder of pieces, copied file by file.
       find tests/corpus tests/data -type f \( -name '*.vtk' -o -name '*.vtu' -o -name '*.pvtu' \) \
-        -exec cp {} "$work"/ \; ;;
+        -exec cp {} "$work"/ \;
+      # Valid BINARY hexahedra in both CELLS layouts (the legacy reader's fast paths); not in
+      # tests/corpus, whose files must all fail.
+      if [ "$target" = vtk_legacy_fuzz ]; then cp tests/fuzz/seeds/vtk_legacy/* "$work"/; fi ;;
     vtk_xml_structured_fuzz)
       find tests/corpus tests/data -type f \( -name '*.vts' -o -name '*.vtr' -o -name '*.vti' \) -exec cp {} "$work"/ \; ;;
     exr_fuzz) cp tests/data/regression/*.exr "$work"/ ;;
