@@ -333,20 +333,13 @@ void Cursor::decodeBinary(const LegacyType& type, std::span<T> out) const {
 template <class T>
 std::vector<T> Cursor::readValues(const LegacyType& type, std::uint64_t count, std::string_view what) {
   std::vector<T> values;
-  if (count == 0) return values;  // VTK reads nothing, not even the newline, for empty arrays.
-  if (!binary_) {
-    checkAsciiSize(count, what);
-    charge(saturatingProduct(count, sizeof(T)), tokenStart_, what);
-    values.reserve(static_cast<std::size_t>(count));
-    for (std::uint64_t i = 0; i < count; ++i) values.push_back(parseAsciiValue<T>(type, i, count, what));
-    return values;
-  }
-  enterBinaryBlock(what);
-  const std::uint64_t bytes = type.bit ? count / 8 + (count % 8 != 0 ? 1 : 0) : count;
-  checkBinarySize(bytes, type.bit ? 1 : type.binarySize, what);
-  charge(saturatingProduct(count, sizeof(T)), tokenStart_, what);
-  resizeInHugePages(values, static_cast<std::size_t>(count));
-  decodeBinaryBlock(type, std::span<T>(values));
+  readValuesInto<T>(
+      type, count,
+      [&values](std::size_t n) {
+        resizeInHugePages(values, n);
+        return std::span<T>(values);
+      },
+      what);
   return values;
 }
 
